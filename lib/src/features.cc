@@ -1,0 +1,265 @@
+// SPDX-License-Identifier: MIT
+// Pose features and the pose distance of "Mining Motifs from Human Motion" (Meng, Yuan, Hans,
+// Wu; Eurographics 2008 short paper), section 2.1 step 1.
+#include "motif/motion/features.h"
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include "motif/motion/rotation.h"
+
+namespace motif {
+namespace {
+
+char Lower(char c) { return (c >= 'A' && c <= 'Z') ? static_cast<char>(c - 'A' + 'a') : c; }
+
+std::vector<JointWeightRule> Rules(std::initializer_list<const char*> ones) {
+  std::vector<JointWeightRule> r;
+  for (const char* p : ones) r.push_back({p, 1.0f});
+  return r;
+}
+
+bool HasJoint(const Skeleton& s, std::string_view name) {
+  for (const auto& n : s.names) {
+    if (GlobMatch(name, n)) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+bool GlobMatch(std::string_view pattern, std::string_view name) {
+  // Iterative glob with backtracking on the last '*'.
+  std::size_t p = 0, n = 0, star = std::string_view::npos, mark = 0;
+  while (n < name.size()) {
+    if (p < pattern.size() && (pattern[p] == '?' || Lower(pattern[p]) == Lower(name[n]))) {
+      ++p;
+      ++n;
+    } else if (p < pattern.size() && pattern[p] == '*') {
+      star = p++;
+      mark = n;
+    } else if (star != std::string_view::npos) {
+      p = star + 1;
+      n = ++mark;
+    } else {
+      return false;
+    }
+  }
+  while (p < pattern.size() && pattern[p] == '*') ++p;
+  return p == pattern.size();
+}
+
+WeightPreset PresetWeights(const Skeleton& s) {
+  if (HasJoint(s, "lhumerus") || HasJoint(s, "lfemur")) {
+    return {"cmu-asf", Rules({"root", "lowerback", "upperback", "thorax", "lhumerus", "rhumerus",
+                              "lradius", "rradius", "lfemur", "rfemur", "ltibia", "rtibia"})};
+  }
+  if (HasJoint(s, "LeftCollar") && HasJoint(s, "LeftElbow")) {
+    // cgspeed "3dsMax-friendly" CMU rig: LeftShoulder is the upper arm, LeftHip the thigh.
+    return {"cmu-bvh", Rules({"Hips", "lowerback", "Chest", "Chest2", "LeftShoulder",
+                              "RightShoulder", "LeftElbow", "RightElbow", "LeftHip", "RightHip",
+                              "LeftKnee", "RightKnee"})};
+  }
+  if (HasJoint(s, "UpperArm_L") && HasJoint(s, "LowerLeg_L")) {
+    return {"bandai-namco", Rules({"Hips", "Spine", "Chest", "UpperArm_L", "UpperArm_R",
+                                   "LowerArm_L", "LowerArm_R", "UpperLeg_L", "UpperLeg_R",
+                                   "LowerLeg_L", "LowerLeg_R"})};
+  }
+  if (HasJoint(s, "*LeftForeArm") && HasJoint(s, "*LeftUpLeg")) {
+    // Mixamo and the CMU MotionBuilder conversion: LeftShoulder is the clavicle, LeftArm the
+    // upper arm. Names may carry a "mixamorig:" prefix.
+    return {"mixamo", Rules({"*Hips", "*Spine", "*Spine1", "*Spine2", "*LeftArm", "*RightArm",
+                             "*LeftForeArm", "*RightForeArm", "*LeftUpLeg", "*RightUpLeg",
+                             "*LeftLeg", "*RightLeg"})};
+  }
+  return {"generic",
+          Rules({"root", "hips", "pelvis", "*spine*", "*chest*", "*back*", "*upperarm*",
+                 "*upper_arm*", "*humerus", "*forearm*", "*lowerarm*", "*lower_arm*", "*elbow*",
+                 "*radius", "*upleg*", "*upperleg*", "*upper_leg*", "*thigh*", "*femur",
+                 "*knee*", "*lowerleg*", "*lower_leg*", "*shin*", "*calf*", "*tibia"})};
+}
+
+std::vector<float> ResolveJointWeights(const Skeleton& skeleton,
+                                       std::span<const JointWeightRule> overrides) {
+  const WeightPreset preset = PresetWeights(skeleton);
+  std::vector<float> w(skeleton.names.size(), 0.0f);
+  for (std::size_t j = 0; j < w.size(); ++j) {
+    bool done = false;
+    for (const auto& r : overrides) {
+      if (GlobMatch(r.pattern, skeleton.names[j])) {
+        w[j] = r.weight;
+        done = true;
+        break;
+      }
+    }
+    if (done) continue;
+    for (const auto& r : preset.rules) {
+      if (GlobMatch(r.pattern, skeleton.names[j])) {
+        w[j] = r.weight;
+        break;
+      }
+    }
+  }
+  return w;
+}
+
+Result<std::vector<JointWeightRule>> ParseWeightRules(const std::string& text) {
+  std::vector<JointWeightRule> rules;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    std::size_t end = text.find(',', start);
+    if (end == std::string::npos) end = text.size();
+    const std::string item = text.substr(start, end - start);
+    start = end + 1;
+    if (item.empty()) {
+      if (end == text.size()) break;
+      continue;
+    }
+    const std::size_t eq = item.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 == item.size()) {
+      return InvalidArgument("weight rule '" + item + "': expected PATTERN=WEIGHT");
+    }
+    char* parse_end = nullptr;
+    const std::string num = item.substr(eq + 1);
+    const double w = std::strtod(num.c_str(), &parse_end);
+    if (parse_end != num.c_str() + num.size() || !std::isfinite(w) || w < 0 || w > 1e3) {
+      return InvalidArgument("weight rule '" + item + "': expected a weight between 0 and 1000");
+    }
+    rules.push_back({item.substr(0, eq), static_cast<float>(w)});
+    if (end == text.size()) break;
+  }
+  return rules;
+}
+
+Result<FeatureEncoder> FeatureEncoder::Create(const Skeleton& skeleton,
+                                              const FeatureConfig& config) {
+  if (!skeleton.IsValid() || skeleton.joint_count() == 0) {
+    return InvalidArgument("skeleton is empty or malformed");
+  }
+  const float up_norm = config.up.norm();
+  if (!(up_norm > 0.5f && up_norm < 2.0f)) return InvalidArgument("up axis must be a unit vector");
+  for (const auto& r : config.weight_overrides) {
+    if (!(r.weight >= 0) || !std::isfinite(r.weight)) {
+      return InvalidArgument("joint weight for '" + r.pattern + "' must be finite and >= 0");
+    }
+  }
+  FeatureEncoder enc;
+  enc.rig_ = PresetWeights(skeleton).rig;
+  enc.joint_count_ = skeleton.joint_count();
+  enc.remove_heading_ = config.remove_heading;
+  enc.up_ = config.up / up_norm;
+  const std::vector<float> w = ResolveJointWeights(skeleton, config.weight_overrides);
+  std::vector<bool> weighted_ancestor(w.size(), false);
+  for (std::size_t j = 0; j < w.size(); ++j) {
+    const int p = skeleton.parents[j];
+    weighted_ancestor[j] = p >= 0 && (weighted_ancestor[p] || w[p] > 0);
+    if (w[j] <= 0) continue;
+    if (enc.pelvis_ < 0 && !weighted_ancestor[j]) enc.pelvis_ = static_cast<int>(j);
+    enc.joints_.push_back(static_cast<int>(j));
+    enc.weights_.push_back(w[j]);
+    enc.weights_sq_.push_back(w[j] * w[j]);
+  }
+  if (enc.joints_.empty()) {
+    return InvalidArgument("no joint has a positive weight (rig '" + enc.rig_ +
+                           "'); give weights with --weights PATTERN=W,...");
+  }
+  for (int j = enc.pelvis_; j >= 0; j = skeleton.parents[j]) enc.pelvis_chain_.push_back(j);
+  std::reverse(enc.pelvis_chain_.begin(), enc.pelvis_chain_.end());
+  return enc;
+}
+
+void FeatureEncoder::Encode(std::span<const Eigen::Quaternionf> pose, std::span<float> out) const {
+  MOTIF_DCHECK(static_cast<int>(pose.size()) == joint_count_, "pose size");
+  MOTIF_DCHECK(static_cast<int>(out.size()) == dims(), "feature size");
+  for (std::size_t i = 0; i < joints_.size(); ++i) {
+    const int j = joints_[i];
+    Eigen::Quaternionf q;
+    if (j == pelvis_) {
+      q = Eigen::Quaternionf::Identity();
+      for (int c : pelvis_chain_) q = q * pose[static_cast<std::size_t>(c)];
+      if (remove_heading_) q = RemoveHeading(q.normalized(), up_);
+    } else {
+      q = pose[static_cast<std::size_t>(j)];
+    }
+    q = CanonicalSign(q.normalized());
+    const float wk = weights_[i];
+    float* o = out.data() + 4 * i;
+    o[0] = wk * q.x();
+    o[1] = wk * q.y();
+    o[2] = wk * q.z();
+    o[3] = wk * q.w();
+  }
+}
+
+void FeatureEncoder::Lift(std::span<const float> feature, std::span<float> out) const {
+  constexpr float kInvSqrt2 = 0.70710678118654752f;
+  for (std::size_t i = 0; i < joints_.size(); ++i) {
+    const float* x = feature.data() + 4 * i;
+    const float wk = weights_[i];
+    const float inv = wk > 0 ? 1.0f / wk : 0.0f;
+    const float q[4] = {x[0] * inv, x[1] * inv, x[2] * inv, x[3] * inv};
+    float* o = out.data() + 10 * i;
+    int n = 0;
+    for (int a = 0; a < 4; ++a) {
+      o[n++] = wk * kInvSqrt2 * q[a] * q[a];
+      for (int b = a + 1; b < 4; ++b) o[n++] = wk * q[a] * q[b];  // sqrt(2)/sqrt(2) = 1
+    }
+  }
+}
+
+float PoseDistance(const float* a, const float* b, std::span<const float> weights_sq) {
+  float d = 0;
+  for (std::size_t k = 0; k < weights_sq.size(); ++k) {
+    const float* x = a + 4 * k;
+    const float* y = b + 4 * k;
+    const float dot = x[0] * y[0] + x[1] * y[1] + x[2] * y[2] + x[3] * y[3];
+    // |x -+ y|^2 = |x|^2 + |y|^2 -+ 2 x.y with |x| = |y| = w_k; the min takes the sign of x.y.
+    d += std::sqrt(std::max(0.0f, 2.0f * (weights_sq[k] - std::fabs(dot))));
+  }
+  return d;
+}
+
+float PoseDistanceBounded(const float* a, const float* b, std::span<const float> weights_sq,
+                          float limit) {
+  float d = 0;
+  for (std::size_t k = 0; k < weights_sq.size(); ++k) {
+    const float* x = a + 4 * k;
+    const float* y = b + 4 * k;
+    const float dot = x[0] * y[0] + x[1] * y[1] + x[2] * y[2] + x[3] * y[3];
+    d += std::sqrt(std::max(0.0f, 2.0f * (weights_sq[k] - std::fabs(dot))));
+    if (d > limit) return d;
+  }
+  return d;
+}
+
+EpsilonEstimate EstimateEpsilon(std::span<const float> features, int dims,
+                                std::span<const float> weights_sq, int sample_pairs,
+                                std::uint64_t seed) {
+  EpsilonEstimate e;
+  if (dims <= 0) return e;
+  const std::size_t n = features.size() / static_cast<std::size_t>(dims);
+  if (n < 2 || sample_pairs <= 0) return e;
+  std::mt19937_64 rng(seed);
+  std::uniform_int_distribution<std::size_t> pick(0, n - 1);
+  double sum = 0, sum_sq = 0;
+  int count = 0;
+  for (int s = 0; s < sample_pairs; ++s) {
+    const std::size_t i = pick(rng);
+    std::size_t j = pick(rng);
+    if (i == j) j = (j + 1) % n;
+    const double d = PoseDistance(features.data() + i * static_cast<std::size_t>(dims),
+                                  features.data() + j * static_cast<std::size_t>(dims), weights_sq);
+    sum += d;
+    sum_sq += d * d;
+    ++count;
+  }
+  e.pairs = count;
+  e.mean = sum / count;
+  e.stddev = std::sqrt(std::max(0.0, sum_sq / count - e.mean * e.mean));
+  e.epsilon = e.mean - 2.0 * e.stddev;
+  if (!(e.epsilon > 0)) e.epsilon = e.mean / 4.0;
+  return e;
+}
+
+}  // namespace motif

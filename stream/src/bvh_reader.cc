@@ -1,0 +1,2 @@
+// SPDX-License-Identifier: MIT
+#include "motif/stream/bvh_reader.h"
