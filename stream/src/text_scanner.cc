@@ -97,6 +97,7 @@ std::optional<double> ParseDouble(std::string_view token) {
   // from_chars accepts "inf"/"nan": reject anything that does not start with a digit or a dot.
   if (!(body.front() == '.' || (body.front() >= '0' && body.front() <= '9'))) return std::nullopt;
   if (body.front() == '.') {
+    if (body.size() < 2 || body[1] < '0' || body[1] > '9') return std::nullopt;
     buf.reserve(body.size() + 2);
     if (neg) buf += '-';
     buf += '0';
