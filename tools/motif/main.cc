@@ -1,0 +1,34 @@
+// SPDX-License-Identifier: MIT
+// The `motif` command line: argument parsing and wiring only; exit 0 ok, 2 bad input.
+#include <cstdio>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "common.h"
+#include "info.h"
+
+int main(int argc, char** argv) {
+  using namespace motif::cli;
+  CLI::App app{"motif: find recurring movement patterns (motion motifs) in skeletal mocap"};
+  app.set_version_flag("--version", "motif 0.1.0");
+  app.require_subcommand(1);
+
+  InfoOptions info;
+  CLI::App* info_cmd = AddInfoCommand(app, &info);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "error: %s\n(run 'motif --help' for usage)\n", e.what());
+    return kExitBadInput;
+  }
+  if (info_cmd->parsed()) return RunInfo(info);
+  return kExitBadInput;
+}
