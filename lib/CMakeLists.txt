@@ -4,6 +4,14 @@ add_library(motif_core
   src/rotation.cc
   src/skeleton.cc
   src/features.cc
+  src/normalized_cut.cc
+  src/exact_index.cc
+  src/feature_store.cc
+  src/path_tracker.cc
+  src/instance_store.cc
+  src/detector.cc
+  src/miner.cc
+  src/resample.cc
 )
 add_library(motif::core ALIAS motif_core)
 set_target_properties(motif_core PROPERTIES EXPORT_NAME core OUTPUT_NAME motif_core)
@@ -12,6 +20,8 @@ target_include_directories(motif_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(motif_core PUBLIC Eigen3::Eigen)
+find_package(spectra CONFIG REQUIRED)
+target_link_libraries(motif_core PRIVATE $<BUILD_INTERFACE:Spectra::Spectra>)
 motif_private_flags(motif_core)
 if(TARGET Boost::headers)
   target_link_libraries(motif_core PUBLIC Boost::headers)

@@ -6,6 +6,7 @@ add_executable(motif
   motif/main.cc
   motif/common.cc
   motif/info.cc
+  motif/mine.cc
 )
 target_link_libraries(motif PRIVATE motif::core motif::stream CLI11::CLI11 nlohmann_json::nlohmann_json)
 motif_private_flags(motif)

@@ -1,1 +1,52 @@
 # SPDX-License-Identifier: MIT
+# CLI cases: each runs the real `motif` binary and checks exit code and output.
+set(D ${PROJECT_SOURCE_DIR}/tests/data)
+set(B ${D}/bad)
+
+function(motif_cli_test name code)
+  cmake_parse_arguments(A "" "STDERR;STDOUT" "ARGS" ${ARGN})
+  string(REPLACE ";" "|" args "${A_ARGS}")
+  set(defs "-DCMD=$<TARGET_FILE:motif>|${args}" -DEXPECT_CODE=${code})
+  if(A_STDERR)
+    list(APPEND defs "-DEXPECT_STDERR=${A_STDERR}")
+  endif()
+  if(A_STDOUT)
+    list(APPEND defs "-DEXPECT_STDOUT=${A_STDOUT}")
+  endif()
+  add_test(NAME cli.${name} COMMAND ${CMAKE_COMMAND} ${defs} -P ${CMAKE_CURRENT_SOURCE_DIR}/run_cli.cmake)
+  set_tests_properties(cli.${name} PROPERTIES LABELS cli)
+endfunction()
+
+# motif info on the bundled samples.
+motif_cli_test(info_bvh 0 ARGS info ${D}/131_01.bvh STDOUT "frames +994.*fps +120.*rig +cmu-bvh")
+motif_cli_test(info_amc 0 ARGS info ${D}/charleston1.amc ${D}/charleston2.amc
+               STDOUT "frames +506.*frames +546")
+motif_cli_test(info_json 0 ARGS info --json ${D}/131_02.bvh
+               STDOUT "\"format\":\"bvh\".*\"frames\":1247.*\"joints\":31.*\"path\":")
+motif_cli_test(info_fps_override 0 ARGS info --fps 60 ${D}/charleston1.amc STDOUT "fps +60")
+motif_cli_test(info_explicit_asf 0 ARGS info --asf ${D}/charleston.asf ${B}/noasf/orphan.amc
+               STDOUT "frames +3")
+
+# Every malformed-input rule: "error: <file>:<line>: <what was expected>", exit code 2.
+motif_cli_test(bad_empty 2 ARGS info ${B}/empty.bvh STDERR "^error: [^\n]*empty.bvh:1: .*expected")
+motif_cli_test(bad_truncated 2 ARGS info ${B}/truncated.bvh STDERR "^error: [^\n]*truncated.bvh:[0-9]+: .*expected")
+motif_cli_test(bad_not_a_number 2 ARGS info ${B}/not_a_number.bvh STDERR "^error: [^\n]*not_a_number.bvh:20: expected a number.*'abc'")
+motif_cli_test(bad_wrong_count 2 ARGS info ${B}/wrong_count.bvh STDERR "^error: [^\n]*wrong_count.bvh:[0-9]+: .*expected 9")
+motif_cli_test(bad_nan 2 ARGS info ${B}/nan.bvh STDERR "^error: [^\n]*nan.bvh:20: .*nan")
+motif_cli_test(bad_infinity 2 ARGS info ${B}/infinity.bvh STDERR "^error: [^\n]*infinity.bvh:20: .*inf")
+motif_cli_test(bad_frames_missing 2 ARGS info ${B}/frames_mismatch.bvh STDERR "^error: [^\n]*frames_mismatch.bvh:[0-9]+: .*frame 2 of 2")
+motif_cli_test(bad_frames_extra 2 ARGS info ${B}/frames_extra.bvh STDERR "^error: [^\n]*frames_extra.bvh:[0-9]+: .*Frames")
+motif_cli_test(bad_unknown_bone 2 ARGS info ${B}/unknown_bone.amc STDERR "^error: [^\n]*unknown_bone.amc:9: unknown bone 'lelbow'")
+motif_cli_test(bad_amc_wrong_count 2 ARGS info ${B}/amc_wrong_count.amc STDERR "^error: [^\n]*amc_wrong_count.amc:39: expected 3 values")
+motif_cli_test(bad_amc_truncated 2 ARGS info ${B}/amc_truncated.amc STDERR "^error: [^\n]*amc_truncated.amc:[0-9]+: .*frame 2")
+motif_cli_test(bad_missing_asf 2 ARGS info ${B}/noasf/orphan.amc STDERR "^error: [^\n]*orphan.amc: no .asf.*--asf")
+motif_cli_test(bad_missing_file 2 ARGS info ${B}/does_not_exist.bvh STDERR "^error: [^\n]*does_not_exist.bvh: file not found")
+motif_cli_test(bad_extension 2 ARGS info ${D}/charleston.asf STDERR "^error: [^\n]*charleston.asf: unknown file type")
+
+# Bad arguments.
+motif_cli_test(bad_no_subcommand 2 STDERR "^error: ")
+motif_cli_test(bad_unknown_subcommand 2 ARGS frobnicate STDERR "^error: ")
+motif_cli_test(bad_no_files 2 ARGS info STDERR "^error: .*files")
+motif_cli_test(bad_fps_negative 2 ARGS info --fps -3 ${D}/131_01.bvh STDERR "^error: .*fps")
+motif_cli_test(bad_fps_text 2 ARGS info --fps fast ${D}/131_01.bvh STDERR "^error: .*fps")
+motif_cli_test(help 0 ARGS --help STDOUT "info")

@@ -7,6 +7,7 @@
 
 #include "common.h"
 #include "info.h"
+#include "mine.h"
 
 int main(int argc, char** argv) {
   using namespace motif::cli;
@@ -16,6 +17,8 @@ int main(int argc, char** argv) {
 
   InfoOptions info;
   CLI::App* info_cmd = AddInfoCommand(app, &info);
+  MineOptions mine;
+  CLI::App* mine_cmd = AddMineCommand(app, &mine);
 
   try {
     app.parse(argc, argv);
@@ -30,5 +33,6 @@ int main(int argc, char** argv) {
     return kExitBadInput;
   }
   if (info_cmd->parsed()) return RunInfo(info);
+  if (mine_cmd->parsed()) return RunMine(mine);
   return kExitBadInput;
 }

@@ -62,6 +62,7 @@ class FeatureEncoder {
   const std::vector<float>& weights_squared() const { return weights_sq_; }
   const std::string& rig() const { return rig_; }
   int pelvis() const { return pelvis_; }
+  int pose_joint_count() const { return joint_count_; }
 
   // Encodes one pose (all skeleton joints' local rotations) into `out` (dims() floats).
   // No allocation; the pose must have skeleton.joint_count() entries.

@@ -1,0 +1,54 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+
+namespace motif {
+
+// A frame id: the global, 0-based position of a frame in the stream.
+using FrameId = std::int64_t;
+
+struct Neighbor {
+  FrameId id = -1;
+  float distance = 0;  // the paper's D
+};
+
+// Per-query statistics, filled by the index (never by ad-hoc timers at call sites).
+struct QueryStats {
+  std::int64_t queries = 0;
+  std::int64_t candidates = 0;  // frames looked at
+  std::int64_t verified = 0;    // frames whose D was evaluated
+  std::int64_t returned = 0;
+  void Add(const QueryStats& o) {
+    queries += o.queries;
+    candidates += o.candidates;
+    verified += o.verified;
+    returned += o.returned;
+  }
+};
+
+// The neighbour-search seam: every backend stores weighted pose features (see FeatureEncoder) by
+// frame id and answers eps-radius queries under the pose distance D. Ids are inserted in
+// increasing order; eviction removes the oldest. Not thread-safe.
+class NeighborIndex {
+ public:
+  virtual ~NeighborIndex() = default;
+
+  // Adds frame `id` (greater than every id inserted before) with its feature (dims() floats).
+  virtual void Insert(FrameId id, const float* feature) = 0;
+  // Removes every frame with id < `id`.
+  virtual void EvictBefore(FrameId id) = 0;
+  // Writes up to `out.size()` frames with D <= radius into `out`, nearest first, and returns how
+  // many. `stats` may be null.
+  virtual int Query(const float* feature, float radius, std::span<Neighbor> out,
+                    QueryStats* stats) = 0;
+
+  virtual std::size_t size() const = 0;
+  // Heap bytes held by the index.
+  virtual std::size_t memory_bytes() const = 0;
+  virtual const char* name() const = 0;
+};
+
+}  // namespace motif

@@ -1,0 +1,570 @@
+// SPDX-License-Identifier: MIT
+// The online engine for the method of "Mining Motifs from Human Motion" (Meng, Yuan, Hans, Wu;
+// Eurographics 2008): per frame the eps-NN trellis column (step 1), tree growing (step 2), and
+// instances and groups (step 3) as paths end, with continuation probes so that an established
+// path never depends on the index finding its next frame.
+#include "motif/motif/detector.h"
+
+#include <algorithm>
+#include <cmath>
+#include <unordered_map>
+
+#include <Eigen/SparseCore>
+
+#include "motif/cluster/normalized_cut.h"
+#include "motif/index/exact_index.h"
+
+namespace motif {
+
+const char* ToString(MotifEvent::Type type) {
+  switch (type) {
+    case MotifEvent::Type::kOnset: return "onset";
+    case MotifEvent::Type::kInstance: return "instance";
+    case MotifEvent::Type::kGroupsUpdated: return "groups";
+  }
+  return "?";
+}
+
+const char* ToString(IndexKind kind) {
+  switch (kind) {
+    case IndexKind::kExact: return "exact";
+  }
+  return "?";
+}
+
+Result<IndexKind> ParseIndexKind(const std::string& name) {
+  if (name == "exact") return IndexKind::kExact;
+  return InvalidArgument("unknown index '" + name + "', expected exact");
+}
+
+int DetectorConfig::lambda_frames() const {
+  return std::max(1, static_cast<int>(std::lround(min_length_s * fps)));
+}
+
+int DetectorConfig::exclusion_frames() const {
+  if (exclusion_s < 0) return lambda_frames();
+  return std::max(1, static_cast<int>(std::lround(exclusion_s * fps)));
+}
+
+std::int64_t DetectorConfig::window_frames() const {
+  return window_s > 0 ? static_cast<std::int64_t>(std::llround(window_s * fps)) : 0;
+}
+
+Status DetectorConfig::Validate() const {
+  if (!(fps > 0 && fps <= 10000)) return InvalidArgument("fps must be in (0, 10000]");
+  if (!(min_length_s > 0 && min_length_s <= 60)) return InvalidArgument("lambda must be in (0, 60] s");
+  if (branching < 1 || branching > 16) return InvalidArgument("branching factor B must be in 1..16");
+  if (!(exclusion_s < 0 || exclusion_s <= 600)) return InvalidArgument("exclusion must be <= 600 s");
+  if (k < 1 || k > 4096) return InvalidArgument("K must be in 1..4096");
+  if (!(epsilon >= 0) || !std::isfinite(epsilon)) return InvalidArgument("epsilon must be >= 0 (0 = auto)");
+  if (!(warmup_s > 0 && warmup_s <= 3600)) return InvalidArgument("warm-up must be in (0, 3600] s");
+  if (epsilon_pairs < 10) return InvalidArgument("epsilon sample must have >= 10 pairs");
+  if (!(window_s >= 0) || !std::isfinite(window_s)) return InvalidArgument("window must be >= 0 s");
+  if (window_s > 0) {
+    const double need = std::max({4.0 * min_length_s, exclusion_s + 2.0 * min_length_s,
+                                  epsilon > 0 ? 0.0 : warmup_s});
+    if (window_s < need) {
+      return InvalidArgument("window must be at least " + std::to_string(need) +
+                             " s (4 lambda, E + 2 lambda and the epsilon warm-up)");
+    }
+  }
+  if (!(recluster_every_s >= 0)) return InvalidArgument("re-clustering interval must be >= 0 s");
+  if (groups < 0 || groups > 10000) return InvalidArgument("groups must be in 0..10000 (0 = auto)");
+  if (max_groups < 1 || max_groups > 10000) return InvalidArgument("max groups must be in 1..10000");
+  return Status::Ok();
+}
+
+DetectorConfig DefaultDetectorConfig(double fps) {
+  DetectorConfig c;
+  c.fps = fps;
+  return c;
+}
+
+namespace {
+
+std::unique_ptr<NeighborIndex> MakeIndex(IndexKind kind, const FeatureEncoder& enc) {
+  switch (kind) {
+    case IndexKind::kExact: return std::make_unique<ExactIndex>(enc.weights_squared());
+  }
+  return nullptr;
+}
+
+}  // namespace
+
+struct Detector::State {
+  // A tree that reached lambda: its onset state and group.
+  struct Announced {
+    TreeId tree;
+    int group = -1;
+    int onsets = 0;
+    bool primary = false;
+    bool static_pending = false;
+    FrameId recheck_at = 0;
+  };
+
+  DetectorConfig config;
+  FeatureEncoder encoder;
+  FeatureStore store;
+  std::unique_ptr<NeighborIndex> index;
+  PathTracker tracker;
+  InstanceStore instances;
+  std::vector<MatchLink> links;
+  DetectorStats stats;
+
+  int lambda = 60;
+  int exclusion = 60;
+  std::int64_t window = 0;
+  float epsilon = 0;
+  double cumulative = 0;
+  FrameId processed = 0;    // frames run through the pipeline
+  FrameId next_insert = 0;  // next frame to enter the index
+  int next_group = 0;
+  FrameId next_recluster = 0;
+  std::vector<double> held_times;  // times of frames held for the epsilon warm-up
+  std::vector<FrameId> column;
+  std::vector<Neighbor> neighbors;
+  std::vector<PathEvent> path_events;
+  std::vector<Announced> announced;
+
+  State(const DetectorConfig& c, FeatureEncoder e, PathTracker t)
+      : config(c),
+        encoder(std::move(e)),
+        store(encoder.dims(), c.window_frames() > 0 ? c.window_frames() + 1 : 0),
+        index(MakeIndex(c.index, encoder)),
+        tracker(std::move(t)) {
+    lambda = c.lambda_frames();
+    exclusion = c.exclusion_frames();
+    window = c.window_frames();
+    epsilon = static_cast<float>(c.epsilon);
+    column.reserve(static_cast<std::size_t>(2 * c.k + 2));
+    neighbors.resize(static_cast<std::size_t>(c.k));
+    path_events.reserve(static_cast<std::size_t>(4 * c.k));
+    announced.reserve(64);
+    if (epsilon <= 0) held_times.reserve(static_cast<std::size_t>(c.warmup_s * c.fps) + 1);
+    next_recluster = c.recluster_every_s > 0
+                         ? static_cast<FrameId>(std::llround(c.recluster_every_s * c.fps))
+                         : -1;
+  }
+
+  float D(FrameId a, FrameId b) const {
+    return PoseDistance(store.Get(a), store.Get(b), encoder.weights_squared());
+  }
+
+  // A segment holds one pose when every sampled frame stays within eps of its first frame.
+  bool IsStatic(FrameId a, FrameId b) const {
+    a = std::max(a, store.begin_id());
+    if (b <= a) return true;
+    const FrameId n = b - a;
+    const FrameId step = std::max<FrameId>(1, n / 32);
+    for (FrameId f = a + step; f <= b; f += step) {
+      if (D(a, f) > epsilon) return false;
+    }
+    return D(a, b) <= epsilon;
+  }
+
+  Announced* FindAnnounced(TreeId id) {
+    for (auto& a : announced) {
+      if (a.tree == id) return &a;
+    }
+    return nullptr;
+  }
+
+  const PathTree* FindLive(TreeId id) const {
+    for (const auto& tr : tracker.live()) {
+      if (tr.id == id) return &tr;
+    }
+    return nullptr;
+  }
+
+  void Announce(Announced* a, const PathTree& tr, FrameId t, double time,
+                std::vector<MotifEvent>* events) {
+    a->static_pending = false;
+    for (const auto& other : announced) {
+      if (&other != a && other.primary && !other.static_pending) {
+        // The move now playing is already announced by an older tree: same group, no event.
+        a->group = other.group;
+        return;
+      }
+    }
+    a->primary = true;
+    a->onsets = 1;
+    FrameId overlap = 0;
+    const InstanceId best = instances.BestOverlap(tr.j0, tr.j + 1, &overlap);
+    const Instance* in = instances.Get(best);
+    MotifEvent e;
+    e.type = MotifEvent::Type::kOnset;
+    e.frame = t;
+    e.t = time;
+    if (in != nullptr && in->group >= 0 && 2 * overlap >= tr.j + 1 - tr.j0) {
+      a->group = in->group;
+    } else {
+      a->group = next_group++;
+      e.new_group = true;
+    }
+    e.group = a->group;
+    e.start = tr.t0;
+    e.end = t + 1;
+    e.match_start = tr.j0;
+    e.match_end = tr.j + 1;
+    e.cycle = 1;
+    events->push_back(e);
+    ++stats.onsets;
+  }
+
+  void OnValid(const PathTree& tr, FrameId t, double time, std::vector<MotifEvent>* events) {
+    announced.push_back(Announced{tr.id});
+    Announced* a = &announced.back();
+    if (config.drop_static && IsStatic(tr.t0, t)) {
+      a->static_pending = true;
+      a->recheck_at = t + std::max(1, lambda / 2);
+      return;
+    }
+    Announce(a, tr, t, time, events);
+  }
+
+  void EmitInstance(FrameId start, FrameId end, FrameId m_start, FrameId m_end, int group,
+                    int cycle, FrameId t, double time, std::vector<MotifEvent>* events) {
+    bool merged = false;
+    const InstanceId id = instances.Add(start, end, group, &merged);
+    const Instance* in = instances.Get(id);
+    MotifEvent e;
+    e.type = MotifEvent::Type::kInstance;
+    e.frame = t;
+    e.t = time;
+    e.group = in->group;
+    e.start = in->start;
+    e.end = in->end;
+    e.match_start = m_start;
+    e.match_end = m_end;
+    e.instance = id;
+    e.cycle = cycle;
+    events->push_back(e);
+    if (!merged) ++stats.instances;
+  }
+
+  void OnEnded(const PathTree& tr, FrameId t, double time, std::vector<MotifEvent>* events) {
+    Announced* a = FindAnnounced(tr.id);
+    if (a == nullptr) return;
+    const Announced entry = *a;
+    announced.erase(announced.begin() + (a - announced.data()));
+    if (entry.static_pending) {
+      ++stats.static_dropped;
+      return;
+    }
+    links.push_back(MatchLink{tr.t0, tr.t + 1, tr.j0, tr.j + 1, static_cast<float>(tr.t - tr.t0 + 1)});
+    const double lag = 0.5 * static_cast<double>((tr.t0 - tr.j0) + (tr.t - tr.j));
+    const FrameId length = tr.t - tr.t0 + 1;
+    if (lag > 0 && static_cast<double>(length) > lag && tr.j + 1 >= tr.t0) {
+      // Periodic: the matched and the current segment overlap; cut their union into cycles.
+      const FrameId span = tr.t + 1 - tr.j0;
+      const int n = std::max(2, static_cast<int>(std::lround(static_cast<double>(span) / lag)));
+      FrameId prev_start = tr.j0;
+      for (int c = 0; c < n; ++c) {
+        const FrameId s = tr.j0 + span * c / n;
+        const FrameId e = tr.j0 + span * (c + 1) / n;
+        if (drop_static_cycle(s, e)) continue;
+        EmitInstance(s, e, prev_start, s, entry.group, c + 1, t, time, events);
+        prev_start = s;
+      }
+    } else {
+      bool merged = false;
+      const InstanceId m = instances.Add(tr.j0, tr.j + 1, entry.group, &merged);
+      if (!merged) ++stats.instances;
+      const Instance* min = instances.Get(m);
+      const int group = min != nullptr && min->group >= 0 ? min->group : entry.group;
+      EmitInstance(tr.t0, tr.t + 1, tr.j0, tr.j + 1, group, 0, t, time, events);
+    }
+    if (entry.primary) {
+      // Hand periodic onsets over to the oldest tree still announced for the same move.
+      for (auto& other : announced) {
+        if (other.static_pending) continue;
+        if (const PathTree* live = FindLive(other.tree)) {
+          other.primary = true;
+          const double l = static_cast<double>(std::max<FrameId>(1, live->t - live->j));
+          other.onsets = std::max(1, static_cast<int>((static_cast<double>(live->t - live->t0 - lambda)) / l) + 1);
+          other.group = entry.group;
+        }
+        break;
+      }
+    }
+  }
+
+  bool drop_static_cycle(FrameId s, FrameId e) const {
+    return config.drop_static && e - s >= 2 && store.Contains(s) && IsStatic(s, e - 1);
+  }
+
+  void PeriodicOnsets(FrameId t, double time, std::vector<MotifEvent>* events) {
+    for (auto& a : announced) {
+      const PathTree* tr = FindLive(a.tree);
+      if (tr == nullptr) continue;
+      if (a.static_pending) {
+        if (t >= a.recheck_at) {
+          if (!IsStatic(t - lambda, t)) {
+            Announce(&a, *tr, t, time, events);
+          } else {
+            a.recheck_at = t + std::max(1, lambda / 2);
+          }
+        }
+        continue;
+      }
+      if (!a.primary) continue;
+      const FrameId lag = tr->t - tr->j;
+      const FrameId length = tr->t - tr->t0;
+      if (lag <= 0 || length <= lag) continue;
+      if (length >= static_cast<FrameId>(a.onsets) * lag + lambda) {
+        MotifEvent e;
+        e.type = MotifEvent::Type::kOnset;
+        e.frame = t;
+        e.t = time;
+        e.group = a.group;
+        e.start = tr->t0 + static_cast<FrameId>(a.onsets) * lag;
+        e.end = t + 1;
+        e.match_start = e.start - lag;
+        e.match_end = tr->j + 1;
+        e.cycle = ++a.onsets;
+        events->push_back(e);
+        ++stats.onsets;
+      }
+    }
+  }
+
+  void HandlePathEvents(FrameId t, double time, std::vector<MotifEvent>* events) {
+    // Ended trees first, so a new tree can take over the announcement in the same frame.
+    for (const PathEvent& pe : path_events) {
+      if (pe.kind == PathEvent::Kind::kEnded) OnEnded(pe.tree, t, time, events);
+    }
+    for (const PathEvent& pe : path_events) {
+      if (pe.kind == PathEvent::Kind::kValid) OnValid(pe.tree, t, time, events);
+    }
+    path_events.clear();
+  }
+
+  void Process(FrameId t, double time, std::vector<MotifEvent>* events) {
+    // The index holds frames older than the exclusion zone only.
+    while (next_insert <= t - exclusion) {
+      if (store.Contains(next_insert)) index->Insert(next_insert, store.Get(next_insert));
+      ++next_insert;
+    }
+    if (window > 0 && (t & 255) == 0) {
+      index->EvictBefore(store.begin_id());
+      instances.EvictBefore(store.begin_id());
+      const FrameId keep = store.begin_id();
+      links.erase(std::remove_if(links.begin(), links.end(),
+                                 [keep](const MatchLink& l) { return l.a_end <= keep; }),
+                  links.end());
+    } else if (window > 0) {
+      index->EvictBefore(store.begin_id());
+    }
+    const float* x = store.Get(t);
+    column.clear();
+    const FrameId newest = t - exclusion;
+    if (config.continuation_probes) {
+      // Each live node i probes i .. i+B-1 directly: established paths never depend on the index.
+      int added = 0;
+      for (const PathTracker::Node& node : tracker.nodes()) {
+        if (added >= config.k) break;
+        FrameId best = -1;
+        float best_d = epsilon;
+        for (int d = 0; d < config.branching; ++d) {
+          const FrameId j = node.j + d;
+          if (j > newest) break;
+          if (!store.Contains(j)) continue;
+          ++stats.probes;
+          const float dist = PoseDistanceBounded(x, store.Get(j), encoder.weights_squared(), best_d);
+          if (dist <= best_d) {
+            best_d = dist;
+            best = j;
+          }
+        }
+        if (best >= 0) {
+          column.push_back(best);
+          ++added;
+        }
+      }
+    }
+    const int n = index->Query(x, epsilon, neighbors, &stats.index);
+    for (int i = 0; i < n; ++i) column.push_back(neighbors[static_cast<std::size_t>(i)].id);
+    stats.column_nodes += static_cast<std::int64_t>(column.size());
+    tracker.Step(t, column, &path_events);
+    HandlePathEvents(t, time, events);
+    PeriodicOnsets(t, time, events);
+    processed = t + 1;
+  }
+
+  void EstimateEps() {
+    const FrameId n = store.end_id() - store.begin_id();
+    std::vector<float> feats;
+    feats.reserve(static_cast<std::size_t>(n * encoder.dims()));
+    for (FrameId f = store.begin_id(); f < store.end_id(); ++f) {
+      feats.insert(feats.end(), store.Get(f), store.Get(f) + encoder.dims());
+    }
+    const EpsilonEstimate e = EstimateEpsilon(feats, encoder.dims(), encoder.weights_squared(),
+                                              config.epsilon_pairs, config.seed);
+    epsilon = static_cast<float>(e.epsilon);
+    stats.epsilon_mean = e.mean;
+    stats.epsilon_stddev = e.stddev;
+    if (!(epsilon > 0)) epsilon = 1e-3f;  // identical frames only: match near-identity
+  }
+
+  void CatchUp(std::vector<MotifEvent>* events) {
+    const FrameId first = store.end_id() - static_cast<FrameId>(held_times.size());
+    for (std::size_t i = 0; i < held_times.size(); ++i) {
+      Process(first + static_cast<FrameId>(i), held_times[i], events);
+    }
+    held_times.clear();
+    held_times.shrink_to_fit();
+  }
+
+  void EndPaths(FrameId t, double time, std::vector<MotifEvent>* events) {
+    tracker.EndAll(&path_events);
+    HandlePathEvents(t, time, events);
+    announced.clear();
+  }
+};
+
+Detector::Detector(std::unique_ptr<State> state) : s_(std::move(state)) {}
+Detector::Detector(Detector&&) noexcept = default;
+Detector& Detector::operator=(Detector&&) noexcept = default;
+Detector::~Detector() = default;
+
+Result<Detector> Detector::Create(const Skeleton& skeleton, const DetectorConfig& config) {
+  if (Status st = config.Validate(); !st.ok()) return st.error();
+  auto enc = FeatureEncoder::Create(skeleton, config.features);
+  if (!enc.ok()) return enc.error();
+  PathTrackerConfig pc;
+  pc.branching = config.branching;
+  pc.min_length = config.lambda_frames();
+  pc.max_column = 2 * config.k + 2;
+  auto tracker = PathTracker::Create(pc);
+  if (!tracker.ok()) return tracker.error();
+  return Detector(std::make_unique<State>(config, std::move(enc).value(), std::move(tracker).value()));
+}
+
+void Detector::Push(const Frame& frame, std::vector<MotifEvent>* events) {
+  State& s = *s_;
+  MOTIF_CHECK(static_cast<int>(frame.rotations.size()) == s.encoder.pose_joint_count(),
+              "Frame::rotations must hold every skeleton joint");
+  const FrameId t = s.store.end_id();
+  const bool has_prev = t > 0 && s.store.Contains(t - 1);
+  // Encode into a scratch slot first: the motion increment needs the previous frame.
+  float* x = s.store.Append(0);
+  s.encoder.Encode(frame.rotations, std::span<float>(x, static_cast<std::size_t>(s.encoder.dims())));
+  if (has_prev) s.cumulative += s.D(t - 1, t);
+  s.store.SetCumulativeMotion(t, s.cumulative);
+  ++s.stats.frames;
+  if (s.epsilon <= 0) {
+    s.held_times.push_back(frame.t);
+    if (static_cast<double>(s.held_times.size()) >= s.config.warmup_s * s.config.fps) {
+      s.EstimateEps();
+      s.CatchUp(events);
+    }
+    s.stats.epsilon = s.epsilon;
+    return;
+  }
+  s.stats.epsilon = s.epsilon;
+  s.Process(t, frame.t, events);
+  if (s.next_recluster > 0 && t + 1 >= s.next_recluster) {
+    Recluster(events);
+    s.next_recluster += static_cast<FrameId>(std::llround(s.config.recluster_every_s * s.config.fps));
+  }
+}
+
+void Detector::Break(std::vector<MotifEvent>* events) {
+  State& s = *s_;
+  if (s.epsilon <= 0) return;  // nothing processed yet; the held frames stay one stream
+  const FrameId t = s.processed;
+  s.EndPaths(t, 0, events);
+}
+
+void Detector::Finish(std::vector<MotifEvent>* events) {
+  State& s = *s_;
+  if (s.epsilon <= 0 && !s.held_times.empty()) {
+    if (s.held_times.size() >= 2) {
+      s.EstimateEps();
+      s.stats.epsilon = s.epsilon;
+      s.CatchUp(events);
+    } else {
+      s.held_times.clear();
+    }
+  }
+  s.EndPaths(s.processed, 0, events);
+}
+
+void Detector::Recluster(std::vector<MotifEvent>* events) {
+  State& s = *s_;
+  const std::vector<Instance> all = s.instances.All();
+  if (all.size() < 2) return;
+  std::unordered_map<InstanceId, int> row;
+  row.reserve(all.size());
+  for (std::size_t i = 0; i < all.size(); ++i) row[all[i].id] = static_cast<int>(i);
+  // Similarity = trellis matches between two instances' frames, along the paths that link them.
+  std::vector<Eigen::Triplet<double>> triplets;
+  std::vector<std::pair<int, double>> a_side, m_side;
+  for (const MatchLink& l : s.links) {
+    a_side.clear();
+    m_side.clear();
+    const double la = static_cast<double>(l.a_end - l.a_start);
+    const double lm = static_cast<double>(l.m_end - l.m_start);
+    s.instances.ForEachOverlapping(l.a_start, l.a_end, [&](const Instance& in) {
+      const auto ov = std::min(l.a_end, in.end) - std::max(l.a_start, in.start);
+      a_side.emplace_back(row[in.id], static_cast<double>(ov) / la);
+    });
+    s.instances.ForEachOverlapping(l.m_start, l.m_end, [&](const Instance& in) {
+      const auto ov = std::min(l.m_end, in.end) - std::max(l.m_start, in.start);
+      m_side.emplace_back(row[in.id], static_cast<double>(ov) / lm);
+    });
+    for (const auto& [x, fx] : a_side) {
+      for (const auto& [y, fy] : m_side) {
+        if (x == y) continue;
+        const double w = l.matches * fx * fy;
+        triplets.emplace_back(x, y, w);
+        triplets.emplace_back(y, x, w);
+      }
+    }
+  }
+  const int n = static_cast<int>(all.size());
+  Eigen::SparseMatrix<double> w(n, n);
+  w.setFromTriplets(triplets.begin(), triplets.end());
+  NcutOptions opts;
+  opts.groups = s.config.groups;
+  opts.max_groups = s.config.max_groups;
+  opts.seed = s.config.seed;
+  const NcutResult r = NormalizedCut(w, opts);
+  std::vector<int> old_ids(all.size());
+  for (std::size_t i = 0; i < all.size(); ++i) old_ids[i] = all[i].group;
+  const std::vector<int> ids = InheritIds(old_ids, r.labels, &s.next_group);
+  int changed = 0;
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    if (ids[i] != old_ids[i]) {
+      ++changed;
+      s.instances.SetGroup(all[i].id, ids[i]);
+    }
+  }
+  ++s.stats.reclusterings;
+  s.stats.groups = r.groups;
+  if (events != nullptr) {
+    MotifEvent e;
+    e.type = MotifEvent::Type::kGroupsUpdated;
+    e.frame = s.processed > 0 ? s.processed - 1 : 0;
+    e.group = r.groups;
+    e.changed = changed;
+    events->push_back(e);
+  }
+}
+
+std::vector<Instance> Detector::instances() const { return s_->instances.All(); }
+
+const DetectorStats& Detector::stats() const {
+  State& s = *s_;
+  s.stats.memory_bytes = s.store.memory_bytes() + s.index->memory_bytes() +
+                         s.links.capacity() * sizeof(MatchLink) +
+                         s.instances.size() * (sizeof(Instance) + 48);
+  return s.stats;
+}
+
+const DetectorConfig& Detector::config() const { return s_->config; }
+const FeatureEncoder& Detector::encoder() const { return s_->encoder; }
+double Detector::epsilon() const { return s_->epsilon; }
+FrameId Detector::frames() const { return s_->store.end_id(); }
+
+}  // namespace motif

@@ -1,0 +1,517 @@
+// SPDX-License-Identifier: MIT
+// Instance re-clustering of "Mining Motifs from Human Motion" (Meng, Yuan, Hans, Wu; Eurographics
+// 2008), whose step 3 groups motif instances by normalized cut (Shi & Malik 2000). The spectral
+// relaxation is discretised as in Ng, Jordan & Weiss (2001): unit-length rows + k-means.
+#include "motif/cluster/normalized_cut.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <unordered_map>
+#include <unordered_set>
+#include <utility>
+
+#include <Eigen/Eigenvalues>
+#include <Spectra/SymEigsSolver.h>
+
+#include "motif/util/check.h"
+
+namespace motif {
+namespace {
+
+using Index = Eigen::Index;
+using Sparse = Eigen::SparseMatrix<double>;
+
+// Components up to this size get a full dense solve: cheap there, and exact for repeated
+// eigenvalues, which a single-vector Lanczos run can miss.
+constexpr Index kDenseLimit = 1500;
+constexpr int kMaxLloydIterations = 300;
+
+bool NearlySymmetric(double a, double b) { return std::abs(a - b) <= 1e-9 * std::max(a, b); }
+
+void CheckOptions(const NcutOptions& options) {
+  MOTIF_CHECK(options.groups >= 0, "NcutOptions::groups must be >= 0");
+  MOTIF_CHECK(options.max_groups >= 1, "NcutOptions::max_groups must be >= 1");
+  MOTIF_CHECK(options.kmeans_restarts >= 1, "NcutOptions::kmeans_restarts must be >= 1");
+}
+
+// Both overloads reduce W to this: symmetric, off-diagonal, strictly positive entries only.
+Sparse CleanDense(const Eigen::MatrixXd& w) {
+  MOTIF_CHECK(w.rows() == w.cols(), "similarity matrix must be square");
+  const Index n = w.rows();
+  std::vector<Eigen::Triplet<double>> triplets;
+  for (Index j = 0; j < n; ++j) {
+    for (Index i = 0; i < n; ++i) {
+      const double v = w(i, j);
+      MOTIF_CHECK(std::isfinite(v) && v >= 0, "similarities must be finite and non-negative");
+      if (i == j || v == 0) continue;
+      MOTIF_CHECK(NearlySymmetric(v, w(j, i)), "similarity matrix must be symmetric");
+      triplets.emplace_back(static_cast<int>(i), static_cast<int>(j), v);
+    }
+  }
+  Sparse g(n, n);
+  g.setFromTriplets(triplets.begin(), triplets.end());
+  return g;
+}
+
+Sparse CleanSparse(const Sparse& w) {
+  MOTIF_CHECK(w.rows() == w.cols(), "similarity matrix must be square");
+  const Index n = w.rows();
+  std::vector<Eigen::Triplet<double>> triplets;
+  triplets.reserve(static_cast<std::size_t>(w.nonZeros()));
+  for (Index j = 0; j < w.outerSize(); ++j) {
+    for (Sparse::InnerIterator it(w, j); it; ++it) {
+      const double v = it.value();
+      MOTIF_CHECK(std::isfinite(v) && v >= 0, "similarities must be finite and non-negative");
+      if (it.row() == j || v == 0) continue;
+      triplets.emplace_back(static_cast<int>(it.row()), static_cast<int>(j), v);
+    }
+  }
+  Sparse g(n, n);
+  g.setFromTriplets(triplets.begin(), triplets.end());
+  // Both are compressed with sorted inner indices, so a lockstep walk compares W with W^T.
+  const Sparse t = g.transpose();
+  for (Index j = 0; j < n; ++j) {
+    Sparse::InnerIterator a(g, j);
+    Sparse::InnerIterator b(t, j);
+    for (; a && b; ++a, ++b) {
+      MOTIF_CHECK(a.row() == b.row() && NearlySymmetric(a.value(), b.value()),
+                  "similarity matrix must be symmetric");
+    }
+    MOTIF_CHECK(!a && !b, "similarity matrix must be symmetric");
+  }
+  return g;
+}
+
+// y = (D^-1/2 W D^-1/2 + I) x. The shift makes the operator positive semi-definite with the
+// wanted eigenvalues (smallest of the Laplacian) at the top, near 2, so Spectra's relative
+// tolerance acts like an absolute one there.
+class ShiftedAffinityOp {
+ public:
+  using Scalar = double;
+  explicit ShiftedAffinityOp(const Sparse& m) : m_(m) {}
+  Index rows() const { return m_.rows(); }
+  Index cols() const { return m_.cols(); }
+  void perform_op(const double* x_in, double* y_out) const {
+    Eigen::Map<const Eigen::VectorXd> x(x_in, m_.cols());
+    Eigen::Map<Eigen::VectorXd> y(y_out, m_.rows());
+    y.noalias() = m_ * x;  // symmetric, so the column-major product is the row product
+    y += x;
+  }
+
+ private:
+  const Sparse& m_;
+};
+
+// Smallest Laplacian eigenpairs of one connected component (at least one, ascending).
+struct Spectrum {
+  Eigen::VectorXd values;
+  Eigen::MatrixXd vectors;  // component size x values.size(), in the component's item order
+};
+
+Spectrum SolveDense(const Sparse& g, const std::vector<int>& items, const std::vector<int>& local,
+                    const Eigen::VectorXd& inv_sqrt_degree, Index wanted) {
+  const Index s = static_cast<Index>(items.size());
+  Eigen::MatrixXd laplacian = Eigen::MatrixXd::Identity(s, s);
+  for (Index a = 0; a < s; ++a) {
+    const int i = items[static_cast<std::size_t>(a)];
+    for (Sparse::InnerIterator it(g, i); it; ++it) {
+      laplacian(local[static_cast<std::size_t>(it.row())], a) -=
+          it.value() * inv_sqrt_degree[i] * inv_sqrt_degree[it.row()];
+    }
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(laplacian);
+  return {solver.eigenvalues().head(wanted), solver.eigenvectors().leftCols(wanted)};
+}
+
+Spectrum SolveLanczos(const Sparse& g, const std::vector<int>& items,
+                      const std::vector<int>& local, const Eigen::VectorXd& inv_sqrt_degree,
+                      Index wanted) {
+  const Index s = static_cast<Index>(items.size());
+  std::vector<Eigen::Triplet<double>> triplets;
+  for (Index a = 0; a < s; ++a) {
+    const int i = items[static_cast<std::size_t>(a)];
+    for (Sparse::InnerIterator it(g, i); it; ++it) {
+      triplets.emplace_back(local[static_cast<std::size_t>(it.row())], static_cast<int>(a),
+                            it.value() * inv_sqrt_degree[i] * inv_sqrt_degree[it.row()]);
+    }
+  }
+  Sparse affinity(s, s);
+  affinity.setFromTriplets(triplets.begin(), triplets.end());
+  ShiftedAffinityOp op(affinity);
+
+  const Index nev = std::min(wanted, s - 1);
+  // ncv >= 2 nev as Spectra advises, with slack for the clustered top of block-structured
+  // graphs; widened if that does not converge.
+  Index ncv = std::min(s, std::max(2 * nev + 1, nev + 24));
+  Spectrum out;
+  for (int attempt = 0; attempt < 3; ++attempt) {
+    Spectra::SymEigsSolver<ShiftedAffinityOp> solver(op, nev, ncv);
+    solver.init();  // fixed-seed start vector: deterministic
+    solver.compute(Spectra::SortRule::LargestAlge, 1000, 1e-9, Spectra::SortRule::LargestAlge);
+    // On final failure keep the converged pairs: fewer eigenvalues, but all of them genuine.
+    if (solver.info() == Spectra::CompInfo::Successful || attempt == 2 || ncv == s) {
+      out.values = 2.0 - solver.eigenvalues().array();
+      out.vectors = solver.eigenvectors();
+      if (out.values.size() > 0) break;
+    }
+    ncv = std::min(s, 2 * ncv);
+  }
+  if (out.values.size() == 0) {
+    // Never seen; the constant-degree vector is exact for eigenvalue 0 at least.
+    out.values = Eigen::VectorXd::Zero(1);
+    out.vectors.resize(s, 1);
+    for (Index a = 0; a < s; ++a) out.vectors(a, 0) = 1.0 / inv_sqrt_degree[items[static_cast<std::size_t>(a)]];
+    out.vectors.normalize();
+  }
+  return out;
+}
+
+// Deterministic across standard libraries: mt19937_64's output is specified, distributions are not.
+double Uniform01(std::mt19937_64& rng) {
+  return static_cast<double>(rng() >> 11) * 0x1.0p-53;
+}
+
+double SquaredDistance(const double* a, const double* b, int dim) {
+  double d = 0;
+  for (int c = 0; c < dim; ++c) d += (a[c] - b[c]) * (a[c] - b[c]);
+  return d;
+}
+
+struct Clustering {
+  std::vector<int> assign;
+  double inertia = std::numeric_limits<double>::infinity();
+};
+
+// One k-means++ seeding followed by Lloyd iterations on m points of `dim` doubles, row-major.
+Clustering KMeansOnce(const std::vector<double>& x, int m, int dim, int k, std::mt19937_64& rng) {
+  const auto point = [&](int p) { return x.data() + static_cast<std::size_t>(p) * static_cast<std::size_t>(dim); };
+  std::vector<double> centers(static_cast<std::size_t>(k) * static_cast<std::size_t>(dim), 0.0);
+  const auto center = [&](int c) { return centers.data() + static_cast<std::size_t>(c) * static_cast<std::size_t>(dim); };
+
+  std::vector<double> d2(static_cast<std::size_t>(m), std::numeric_limits<double>::infinity());
+  int chosen = 0;
+  int next = std::min(m - 1, static_cast<int>(Uniform01(rng) * m));
+  while (true) {
+    std::copy(point(next), point(next) + dim, center(chosen));
+    ++chosen;
+    double total = 0;
+    for (int p = 0; p < m; ++p) {
+      d2[static_cast<std::size_t>(p)] = std::min(d2[static_cast<std::size_t>(p)], SquaredDistance(point(p), center(chosen - 1), dim));
+      total += d2[static_cast<std::size_t>(p)];
+    }
+    // Stop early when every point sits on a centre: duplicates are never split.
+    if (chosen == k || total <= 0) break;
+    const double target = Uniform01(rng) * total;
+    double cumulative = 0;
+    next = -1;
+    for (int p = 0; p < m; ++p) {
+      if (d2[static_cast<std::size_t>(p)] <= 0) continue;
+      next = p;  // the last positive one absorbs rounding at the top end
+      cumulative += d2[static_cast<std::size_t>(p)];
+      if (cumulative > target) break;
+    }
+  }
+  const int live = chosen;
+
+  Clustering out;
+  out.assign.assign(static_cast<std::size_t>(m), -1);
+  std::vector<double> sums(centers.size());
+  std::vector<int> counts(static_cast<std::size_t>(live));
+  std::vector<char> dead(static_cast<std::size_t>(live), 0);
+  for (int iteration = 0; iteration < kMaxLloydIterations; ++iteration) {
+    bool changed = false;
+    for (int p = 0; p < m; ++p) {
+      int best = -1;
+      double best_d = std::numeric_limits<double>::infinity();
+      for (int c = 0; c < live; ++c) {
+        if (dead[static_cast<std::size_t>(c)]) continue;
+        const double d = SquaredDistance(point(p), center(c), dim);
+        if (d < best_d) {
+          best_d = d;
+          best = c;
+        }
+      }
+      if (out.assign[static_cast<std::size_t>(p)] != best) {
+        out.assign[static_cast<std::size_t>(p)] = best;
+        changed = true;
+      }
+    }
+    if (!changed) break;
+
+    std::fill(sums.begin(), sums.end(), 0.0);
+    std::fill(counts.begin(), counts.end(), 0);
+    for (int p = 0; p < m; ++p) {
+      const int c = out.assign[static_cast<std::size_t>(p)];
+      ++counts[static_cast<std::size_t>(c)];
+      for (int e = 0; e < dim; ++e) sums[static_cast<std::size_t>(c * dim + e)] += point(p)[e];
+    }
+    for (int c = 0; c < live; ++c) {
+      if (counts[static_cast<std::size_t>(c)] == 0) continue;
+      for (int e = 0; e < dim; ++e) {
+        center(c)[e] = sums[static_cast<std::size_t>(c * dim + e)] / counts[static_cast<std::size_t>(c)];
+      }
+    }
+    // An emptied cluster restarts at the point worst served by its centre; if every point is on
+    // its centre there is nothing left to separate and the cluster is retired.
+    for (int c = 0; c < live; ++c) {
+      if (counts[static_cast<std::size_t>(c)] != 0 || dead[static_cast<std::size_t>(c)]) continue;
+      int worst = -1;
+      double worst_d = 0;
+      for (int p = 0; p < m; ++p) {
+        const int owner = out.assign[static_cast<std::size_t>(p)];
+        if (counts[static_cast<std::size_t>(owner)] < 2) continue;
+        const double d = SquaredDistance(point(p), center(owner), dim);
+        if (d > worst_d) {
+          worst_d = d;
+          worst = p;
+        }
+      }
+      if (worst < 0) {
+        dead[static_cast<std::size_t>(c)] = 1;
+        continue;
+      }
+      std::copy(point(worst), point(worst) + dim, center(c));
+      --counts[static_cast<std::size_t>(out.assign[static_cast<std::size_t>(worst)])];
+      counts[static_cast<std::size_t>(c)] = 1;
+      out.assign[static_cast<std::size_t>(worst)] = c;
+    }
+  }
+  out.inertia = 0;
+  for (int p = 0; p < m; ++p) {
+    out.inertia += SquaredDistance(point(p), center(out.assign[static_cast<std::size_t>(p)]), dim);
+  }
+  return out;
+}
+
+NcutResult Cluster(const Sparse& g, const NcutOptions& options) {
+  const int n = static_cast<int>(g.rows());
+  NcutResult result;
+  if (n == 0) return result;
+
+  // Degrees, isolated items and connected components (BFS from the smallest unvisited item).
+  Eigen::VectorXd inv_sqrt_degree = Eigen::VectorXd::Zero(n);
+  std::vector<char> isolated(static_cast<std::size_t>(n), 0);
+  int isolated_count = 0;
+  for (int i = 0; i < n; ++i) {
+    double degree = 0;
+    for (Sparse::InnerIterator it(g, i); it; ++it) degree += it.value();
+    if (degree > 0) {
+      inv_sqrt_degree[i] = 1.0 / std::sqrt(degree);
+    } else {
+      isolated[static_cast<std::size_t>(i)] = 1;
+      ++isolated_count;
+    }
+  }
+  const int embedded = n - isolated_count;
+
+  std::vector<std::vector<int>> components;
+  std::vector<int> local(static_cast<std::size_t>(n), -1);
+  {
+    std::vector<char> seen(isolated);
+    for (int start = 0; start < n; ++start) {
+      if (seen[static_cast<std::size_t>(start)]) continue;
+      std::vector<int> items{start};
+      seen[static_cast<std::size_t>(start)] = 1;
+      for (std::size_t head = 0; head < items.size(); ++head) {
+        for (Sparse::InnerIterator it(g, items[head]); it; ++it) {
+          const auto r = static_cast<std::size_t>(it.row());
+          if (!seen[r]) {
+            seen[r] = 1;
+            items.push_back(static_cast<int>(it.row()));
+          }
+        }
+      }
+      std::sort(items.begin(), items.end());
+      for (std::size_t a = 0; a < items.size(); ++a) local[static_cast<std::size_t>(items[a])] = static_cast<int>(a);
+      components.push_back(std::move(items));
+    }
+  }
+
+  int k = 1;
+  std::vector<int> embedded_labels(static_cast<std::size_t>(embedded), 0);
+  if (embedded > 0) {
+    const int fixed = options.groups > 0 ? std::clamp(options.groups - isolated_count, 1, embedded) : 0;
+    const int wanted = std::min(embedded, std::max(fixed, options.max_groups + 1));
+
+    // The Laplacian is block diagonal over components: solve each, then merge the spectra.
+    std::vector<Spectrum> spectra;
+    spectra.reserve(components.size());
+    struct Pair {
+      double value;
+      int component;
+      int column;
+    };
+    std::vector<Pair> pairs;
+    for (std::size_t c = 0; c < components.size(); ++c) {
+      const auto& items = components[c];
+      const Index take = std::min<Index>(wanted, static_cast<Index>(items.size()));
+      Spectrum sp = static_cast<Index>(items.size()) <= kDenseLimit
+                        ? SolveDense(g, items, local, inv_sqrt_degree, take)
+                        : SolveLanczos(g, items, local, inv_sqrt_degree, take);
+      // A connected component has exactly one zero eigenvalue; pin it so components tie exactly.
+      sp.values[0] = 0;
+      for (Index j = 1; j < sp.values.size(); ++j) sp.values[j] = std::clamp(sp.values[j], 0.0, 2.0);
+      for (Index j = 0; j < sp.values.size(); ++j) {
+        pairs.push_back({sp.values[j], static_cast<int>(c), static_cast<int>(j)});
+      }
+      spectra.push_back(std::move(sp));
+    }
+    // Ties (the zeros of several components) go to the larger component, so when components
+    // must share groups the small ones are merged.
+    std::sort(pairs.begin(), pairs.end(), [&](const Pair& a, const Pair& b) {
+      if (a.value != b.value) return a.value < b.value;
+      const std::size_t sa = components[static_cast<std::size_t>(a.component)].size();
+      const std::size_t sb = components[static_cast<std::size_t>(b.component)].size();
+      if (sa != sb) return sa > sb;
+      if (a.component != b.component) return a.component < b.component;
+      return a.column < b.column;
+    });
+    pairs.resize(std::min(pairs.size(), static_cast<std::size_t>(wanted)));
+    for (const Pair& p : pairs) result.eigenvalues.push_back(p.value);
+
+    if (fixed > 0) {
+      k = std::min(fixed, static_cast<int>(pairs.size()));
+    } else {
+      // Largest gap lambda_{k+1} - lambda_k; ">=" prefers the larger k on ties, which matters
+      // when more components than max_groups all pin eigenvalue 0.
+      double best_gap = -1;
+      for (std::size_t j = 1; j < pairs.size(); ++j) {
+        const double gap = pairs[j].value - pairs[j - 1].value;
+        if (gap >= best_gap) {
+          best_gap = gap;
+          k = static_cast<int>(j);
+        }
+      }
+    }
+
+    if (k > 1) {
+      // Embedding rows, one per non-isolated item in ascending item order.
+      std::vector<int> row_of(static_cast<std::size_t>(n), -1);
+      for (int i = 0, r = 0; i < n; ++i) {
+        if (!isolated[static_cast<std::size_t>(i)]) row_of[static_cast<std::size_t>(i)] = r++;
+      }
+      std::vector<double> x(static_cast<std::size_t>(embedded) * static_cast<std::size_t>(k), 0.0);
+      for (int j = 0; j < k; ++j) {
+        const Pair& p = pairs[static_cast<std::size_t>(j)];
+        const auto& items = components[static_cast<std::size_t>(p.component)];
+        const Eigen::MatrixXd& vectors = spectra[static_cast<std::size_t>(p.component)].vectors;
+        for (std::size_t a = 0; a < items.size(); ++a) {
+          const auto row = static_cast<std::size_t>(row_of[static_cast<std::size_t>(items[a])]);
+          x[row * static_cast<std::size_t>(k) + static_cast<std::size_t>(j)] =
+              vectors(static_cast<Index>(a), p.column);
+        }
+      }
+      // Rows of items whose component got no eigenvector stay at the origin.
+      for (int r = 0; r < embedded; ++r) {
+        double* row = x.data() + static_cast<std::size_t>(r) * static_cast<std::size_t>(k);
+        double norm = 0;
+        for (int e = 0; e < k; ++e) norm += row[e] * row[e];
+        norm = std::sqrt(norm);
+        if (norm > 0) {
+          for (int e = 0; e < k; ++e) row[e] /= norm;
+        }
+      }
+      std::mt19937_64 rng(options.seed);
+      Clustering best;
+      for (int restart = 0; restart < options.kmeans_restarts; ++restart) {
+        Clustering c = KMeansOnce(x, embedded, k, k, rng);
+        if (c.inertia < best.inertia) best = std::move(c);
+      }
+      embedded_labels = std::move(best.assign);
+    }
+  }
+
+  // Canonical numbering by first appearance; isolated items each get a group of their own.
+  result.labels.resize(static_cast<std::size_t>(n));
+  std::vector<int> canonical(static_cast<std::size_t>(k), -1);
+  int next = 0;
+  for (int i = 0, r = 0; i < n; ++i) {
+    int& label = result.labels[static_cast<std::size_t>(i)];
+    if (isolated[static_cast<std::size_t>(i)]) {
+      label = next++;
+      continue;
+    }
+    int& c = canonical[static_cast<std::size_t>(embedded_labels[static_cast<std::size_t>(r++)])];
+    if (c < 0) c = next++;
+    label = c;
+  }
+  result.groups = next;
+  return result;
+}
+
+}  // namespace
+
+NcutResult NormalizedCut(const Eigen::MatrixXd& W, const NcutOptions& options) {
+  CheckOptions(options);
+  return Cluster(CleanDense(W), options);
+}
+
+NcutResult NormalizedCut(const Eigen::SparseMatrix<double>& W, const NcutOptions& options) {
+  CheckOptions(options);
+  return Cluster(CleanSparse(W), options);
+}
+
+std::vector<int> InheritIds(std::span<const int> old_ids, std::span<const int> labels,
+                            int* next_id) {
+  MOTIF_CHECK(next_id != nullptr, "InheritIds needs next_id");
+  MOTIF_CHECK(old_ids.size() == labels.size(), "InheritIds needs one old id per label");
+  const std::size_t n = labels.size();
+
+  // Clusters indexed by first appearance, which is also the order fresh ids are handed out in.
+  std::unordered_map<int, int> cluster_of_label;
+  std::vector<int> label_of_cluster;
+  std::vector<int> cluster(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    MOTIF_CHECK(labels[i] >= 0, "InheritIds labels must be >= 0");
+    MOTIF_CHECK(old_ids[i] >= -1 && old_ids[i] < *next_id,
+                "InheritIds old ids must be -1 or in [0, *next_id)");
+    const auto [it, inserted] =
+        cluster_of_label.emplace(labels[i], static_cast<int>(label_of_cluster.size()));
+    if (inserted) label_of_cluster.push_back(labels[i]);
+    cluster[i] = it->second;
+  }
+
+  std::vector<std::pair<int, int>> pairs;  // (cluster, old id)
+  for (std::size_t i = 0; i < n; ++i) {
+    if (old_ids[i] >= 0) pairs.emplace_back(cluster[i], old_ids[i]);
+  }
+  std::sort(pairs.begin(), pairs.end());
+  struct Overlap {
+    int count;
+    int old_id;
+    int cluster;
+  };
+  std::vector<Overlap> overlaps;
+  for (std::size_t a = 0; a < pairs.size();) {
+    std::size_t b = a;
+    while (b < pairs.size() && pairs[b] == pairs[a]) ++b;
+    overlaps.push_back({static_cast<int>(b - a), pairs[a].second, pairs[a].first});
+    a = b;
+  }
+  std::sort(overlaps.begin(), overlaps.end(), [&](const Overlap& a, const Overlap& b) {
+    if (a.count != b.count) return a.count > b.count;
+    if (a.old_id != b.old_id) return a.old_id < b.old_id;
+    return label_of_cluster[static_cast<std::size_t>(a.cluster)] <
+           label_of_cluster[static_cast<std::size_t>(b.cluster)];
+  });
+
+  std::vector<int> id_of_cluster(label_of_cluster.size(), -1);
+  std::unordered_set<int> used;
+  for (const Overlap& o : overlaps) {
+    int& id = id_of_cluster[static_cast<std::size_t>(o.cluster)];
+    if (id >= 0 || used.count(o.old_id) != 0) continue;
+    id = o.old_id;
+    used.insert(o.old_id);
+  }
+  for (int& id : id_of_cluster) {
+    if (id < 0) id = (*next_id)++;
+  }
+
+  std::vector<int> ids(n);
+  for (std::size_t i = 0; i < n; ++i) ids[i] = id_of_cluster[static_cast<std::size_t>(cluster[i])];
+  return ids;
+}
+
+}  // namespace motif

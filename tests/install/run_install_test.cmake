@@ -1,0 +1,27 @@
+# SPDX-License-Identifier: MIT
+# Installs the build tree into a scratch prefix, then configures, builds and runs a consumer
+# project that uses find_package(motifstream).
+file(REMOVE_RECURSE "${WORK}")
+file(MAKE_DIRECTORY "${WORK}")
+function(run)
+  execute_process(COMMAND ${ARGN} RESULT_VARIABLE code OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT code EQUAL 0)
+    message(FATAL_ERROR "failed (${code}): ${ARGN}\n${out}\n${err}")
+  endif()
+  set(last_out "${out}" PARENT_SCOPE)
+endfunction()
+run(${CMAKE_COMMAND} --install "${BUILD_DIR}" --prefix "${WORK}/prefix")
+set(extra "")
+if(SANITIZE)
+  set(extra "-DCMAKE_EXE_LINKER_FLAGS=-fsanitize=${SANITIZE}")
+endif()
+run(${CMAKE_COMMAND} -S "${SOURCE}" -B "${WORK}/build" -G "${GENERATOR}"
+    -DCMAKE_PREFIX_PATH=${WORK}/prefix -DCMAKE_CXX_COMPILER=${CXX} -DCMAKE_BUILD_TYPE=Release ${extra})
+run(${CMAKE_COMMAND} --build "${WORK}/build")
+run("${WORK}/build/consumer" "${SAMPLE}")
+if(NOT last_out MATCHES "consumer: 994 frames")
+  message(FATAL_ERROR "unexpected consumer output: ${last_out}")
+endif()
+if(NOT EXISTS "${WORK}/prefix/bin/motif")
+  message(FATAL_ERROR "the CLI was not installed")
+endif()

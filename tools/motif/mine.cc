@@ -1,0 +1,268 @@
+// SPDX-License-Identifier: MIT
+// `motif mine`: offline motif mining over files, as a human summary, JSON and event lines.
+#include "mine.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include <nlohmann/json.hpp>
+
+#include "motif/motif/miner.h"
+#include "motif/motion/features.h"
+
+namespace motif::cli {
+
+void AddDetectorOptions(CLI::App* cmd, DetectorOptions* o) {
+  cmd->add_option("--lambda", o->lambda_s, "Shortest motif, seconds (default 0.5)")
+      ->check(CLI::Range(0.001, 60.0));
+  cmd->add_option("--branching", o->branching, "Branching factor B (default 3: tempo 0.5x..2x)")
+      ->check(CLI::Range(1, 16));
+  cmd->add_option("--epsilon", o->epsilon, "Match radius under D: auto (mu - 2 sigma) or a value");
+  cmd->add_option("--k", o->k, "Matches per frame from the index (default 32)")->check(CLI::Range(1, 4096));
+  cmd->add_option("--exclusion", o->exclusion_s, "Exclusion zone E, seconds (default = lambda)")
+      ->check(CLI::Range(0.0, 600.0));
+  cmd->add_option("--index", o->index, "Neighbour index: exact")->check(CLI::IsMember({"exact"}));
+  cmd->add_option("--groups", o->groups, "Group count: auto (eigengap) or N");
+  cmd->add_option("--max-groups", o->max_groups, "Bound for the automatic group count (default 32)")
+      ->check(CLI::Range(1, 10000));
+  cmd->add_option("--window", o->window_s, "Keep only the last SECONDS (0 = unbounded)")
+      ->check(CLI::Range(0.0, 1e9));
+  cmd->add_flag("--paper", o->paper, "Paper mode: trellis columns from the index only, no probes");
+  cmd->add_flag("--keep-static", o->keep_static, "Keep occurrences that hold one pose");
+  cmd->add_flag("--no-heading", o->no_heading, "Keep the root heading (facing matters)");
+  cmd->add_option("--weights", o->weights, "Joint weights PATTERN=W,... (before the rig preset)");
+  cmd->add_option("--seed", o->seed, "Seed for sampling and clustering (default 1)");
+}
+
+Result<DetectorConfig> MakeDetectorConfig(const DetectorOptions& o, double fps) {
+  DetectorConfig c = DefaultDetectorConfig(fps);
+  c.min_length_s = o.lambda_s;
+  c.branching = o.branching;
+  c.k = o.k;
+  c.exclusion_s = o.exclusion_s;
+  c.window_s = o.window_s;
+  c.continuation_probes = !o.paper;
+  c.drop_static = !o.keep_static;
+  c.features.remove_heading = !o.no_heading;
+  c.seed = o.seed;
+  c.max_groups = o.max_groups;
+  if (o.epsilon != "auto") {
+    char* end = nullptr;
+    const double v = std::strtod(o.epsilon.c_str(), &end);
+    if (o.epsilon.empty() || end != o.epsilon.c_str() + o.epsilon.size() || !std::isfinite(v) || v <= 0) {
+      return InvalidArgument("--epsilon: expected 'auto' or a positive number, got '" + o.epsilon + "'");
+    }
+    c.epsilon = v;
+  }
+  if (o.groups != "auto") {
+    char* end = nullptr;
+    const long v = std::strtol(o.groups.c_str(), &end, 10);
+    if (o.groups.empty() || end != o.groups.c_str() + o.groups.size() || v < 1 || v > 10000) {
+      return InvalidArgument("--groups: expected 'auto' or a count in 1..10000, got '" + o.groups + "'");
+    }
+    c.groups = static_cast<int>(v);
+  }
+  auto kind = ParseIndexKind(o.index);
+  if (!kind.ok()) return kind.error();
+  c.index = *kind;
+  if (!o.weights.empty()) {
+    auto rules = ParseWeightRules(o.weights);
+    if (!rules.ok()) {
+      Error e = rules.error();
+      e.message = "--weights: " + e.message;
+      return e;
+    }
+    c.features.weight_overrides = *rules;
+  }
+  if (Status st = c.Validate(); !st.ok()) return st.error();
+  return c;
+}
+
+CLI::App* AddMineCommand(CLI::App& app, MineOptions* opts) {
+  CLI::App* cmd = app.add_subcommand("mine", "Find recurring motions in files (offline)");
+  AddInputOptions(cmd, &opts->input);
+  AddDetectorOptions(cmd, &opts->detector);
+  cmd->add_option("--json", opts->json, "Write the result as JSON to PATH ('-' = stdout)");
+  cmd->add_option("--events", opts->events, "Write every event as JSON lines to PATH ('-' = stdout)");
+  return cmd;
+}
+
+namespace {
+
+nlohmann::json EventJson(const MotifEvent& e, double fps) {
+  nlohmann::json j;
+  j["type"] = ToString(e.type);
+  j["frame"] = e.frame;
+  j["t"] = static_cast<double>(e.frame) / fps;
+  j["group"] = e.group;
+  if (e.type == MotifEvent::Type::kGroupsUpdated) {
+    j["groups"] = e.group;
+    j["changed"] = e.changed;
+    return j;
+  }
+  j["start"] = e.start;
+  j["end"] = e.end;
+  j["match_start"] = e.match_start;
+  j["match_end"] = e.match_end;
+  if (e.type == MotifEvent::Type::kInstance) j["instance"] = e.instance;
+  j["cycle"] = e.cycle;
+  if (e.type == MotifEvent::Type::kOnset) j["new_group"] = e.new_group;
+  return j;
+}
+
+bool WriteTo(const std::string& path, const std::string& text, std::string* error) {
+  if (path == "-") {
+    std::fwrite(text.data(), 1, text.size(), stdout);
+    std::fflush(stdout);
+    return true;
+  }
+  std::ofstream out(path, std::ios::binary);
+  if (!out) {
+    *error = path + ": cannot open for writing";
+    return false;
+  }
+  out << text;
+  if (!out) {
+    *error = path + ": write failed";
+    return false;
+  }
+  return true;
+}
+
+std::size_t PeakRssBytes() {
+  std::ifstream f("/proc/self/status");
+  std::string line;
+  while (std::getline(f, line)) {
+    if (line.rfind("VmHWM:", 0) == 0) return static_cast<std::size_t>(std::stoull(line.substr(6))) * 1024;
+  }
+  return 0;
+}
+
+}  // namespace
+
+int RunMine(const MineOptions& opts) {
+  using Clock = std::chrono::steady_clock;
+  const auto t_start = Clock::now();
+  auto cfg = MakeDetectorConfig(opts.detector, 120);
+  if (!cfg.ok()) return ReportError(cfg.error());
+  if (!opts.events.empty() && opts.events != "-") {
+    std::error_code ec;
+    const auto parent = std::filesystem::path(opts.events).parent_path();
+    if (!parent.empty() && !std::filesystem::is_directory(parent, ec)) {
+      return ReportError("--events: folder '" + parent.string() + "' does not exist");
+    }
+  }
+  if (!opts.json.empty() && opts.json != "-") {
+    std::error_code ec;
+    const auto parent = std::filesystem::path(opts.json).parent_path();
+    if (!parent.empty() && !std::filesystem::is_directory(parent, ec)) {
+      return ReportError("--json: folder '" + parent.string() + "' does not exist");
+    }
+  }
+  auto inputs = LoadInputs(opts.input);
+  if (!inputs.ok()) return ReportError(inputs.error());
+  const auto t_parsed = Clock::now();
+  std::vector<Clip> clips;
+  clips.reserve(inputs->size());
+  for (auto& in : *inputs) clips.push_back(std::move(in.clip));
+
+  std::vector<MotifEvent> events;
+  const auto t_detect = Clock::now();
+  auto result = Mine(clips, *cfg, opts.events.empty() ? nullptr : &events);
+  const auto t_done = Clock::now();
+  if (!result.ok()) return ReportError(result.error());
+  const MineResult& r = *result;
+  const double parse_s = std::chrono::duration<double>(t_parsed - t_start).count();
+  const double detect_s = std::chrono::duration<double>(t_done - t_detect).count();
+  const double total_s = std::chrono::duration<double>(t_done - t_start).count();
+
+  std::string err;
+  if (!opts.events.empty()) {
+    std::string text;
+    for (const MotifEvent& e : events) text += EventJson(e, r.fps).dump() + "\n";
+    if (!WriteTo(opts.events, text, &err)) return ReportError(err);
+  }
+  if (!opts.json.empty()) {
+    nlohmann::json j;
+    j["format"] = "motifstream.mine/1";
+    j["inputs"] = nlohmann::json::array();
+    for (std::size_t i = 0; i < clips.size(); ++i) {
+      j["inputs"].push_back({{"path", (*inputs)[i].path},
+                             {"frames", r.input_frames[i]},
+                             {"fps", r.fps},
+                             {"source_fps", clips[i].fps},
+                             {"first_frame", r.first_frames[i]}});
+    }
+    const DetectorConfig& c = *cfg;
+    j["params"] = {{"lambda_s", c.min_length_s},
+                   {"branching", c.branching},
+                   {"epsilon", r.epsilon},
+                   {"epsilon_mode", opts.detector.epsilon == "auto" ? "auto" : "given"},
+                   {"epsilon_mean", r.stats.epsilon_mean},
+                   {"epsilon_stddev", r.stats.epsilon_stddev},
+                   {"k", c.k},
+                   {"exclusion_s", c.exclusion_s < 0 ? c.min_length_s : c.exclusion_s},
+                   {"index", ToString(c.index)},
+                   {"groups", opts.detector.groups},
+                   {"window_s", c.window_s},
+                   {"continuation_probes", c.continuation_probes},
+                   {"drop_static", c.drop_static},
+                   {"remove_heading", c.features.remove_heading},
+                   {"seed", c.seed},
+                   {"fps", r.fps}};
+    j["frames"] = r.frames;
+    j["groups"] = nlohmann::json::array();
+    for (const MinedGroup& g : r.groups) {
+      nlohmann::json gj = {{"id", g.id}, {"rank", g.rank}, {"total_s", g.total_s}};
+      gj["instances"] = nlohmann::json::array();
+      for (const MinedInstance& m : g.instances) {
+        gj["instances"].push_back({{"input", m.input},
+                                   {"start", m.start},
+                                   {"end", m.end},
+                                   {"global_start", m.global_start},
+                                   {"global_end", m.global_end},
+                                   {"start_s", m.start_s},
+                                   {"end_s", m.end_s}});
+      }
+      j["groups"].push_back(gj);
+    }
+    const std::size_t rss = PeakRssBytes();
+    j["stats"] = {{"seconds", total_s},
+                  {"parse_seconds", parse_s},
+                  {"detect_seconds", detect_s},
+                  {"frames_per_second", detect_s > 0 ? static_cast<double>(r.frames) / detect_s : 0.0},
+                  {"peak_rss_bytes", rss},
+                  {"bytes_per_frame", r.frames > 0 ? static_cast<double>(r.stats.memory_bytes) / static_cast<double>(r.frames) : 0.0},
+                  {"onsets", r.stats.onsets},
+                  {"instances", r.stats.instances},
+                  {"static_dropped", r.stats.static_dropped},
+                  {"index_candidates", r.stats.index.candidates},
+                  {"probes", r.stats.probes}};
+    if (!WriteTo(opts.json, j.dump(2) + "\n", &err)) return ReportError(err);
+  }
+  if (opts.json != "-" && opts.events != "-") {
+    std::printf("motif mine: %zu input%s, %lld frames (%.1f s at %g fps), epsilon %.3f (%s), %.2f s\n",
+                clips.size(), clips.size() == 1 ? "" : "s", static_cast<long long>(r.frames),
+                static_cast<double>(r.frames) / r.fps, r.fps, r.epsilon,
+                opts.detector.epsilon == "auto" ? "auto" : "given", total_s);
+    std::printf("%zu group%s, %lld onsets, %lld instances\n", r.groups.size(),
+                r.groups.size() == 1 ? "" : "s", static_cast<long long>(r.stats.onsets),
+                static_cast<long long>(r.stats.instances));
+    for (const MinedGroup& g : r.groups) {
+      std::printf("\ngroup %d (rank %d): %zu instances, %.1f s in all\n", g.id, g.rank,
+                  g.instances.size(), g.total_s);
+      for (const MinedInstance& m : g.instances) {
+        const std::string name = std::filesystem::path((*inputs)[static_cast<std::size_t>(m.input)].path).filename().string();
+        std::printf("  %-28s %7.2f - %7.2f s   frames %lld-%lld\n", name.c_str(), m.start_s, m.end_s,
+                    static_cast<long long>(m.start), static_cast<long long>(m.end));
+      }
+    }
+  }
+  return kExitOk;
+}
+
+}  // namespace motif::cli

@@ -1,0 +1,41 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+
+#include <string>
+
+#include "common.h"
+#include "motif/motif/detector.h"
+
+namespace motif::cli {
+
+// Detector options shared by mine and listen.
+struct DetectorOptions {
+  double lambda_s = 0.5;
+  int branching = 3;
+  std::string epsilon = "auto";
+  int k = 32;
+  double exclusion_s = -1;
+  std::string index = "exact";
+  std::string groups = "auto";
+  int max_groups = 32;
+  double window_s = 0;
+  bool paper = false;
+  bool keep_static = false;
+  bool no_heading = false;
+  std::string weights;
+  std::uint64_t seed = 1;
+};
+void AddDetectorOptions(CLI::App* cmd, DetectorOptions* opts);
+// Builds a validated config (fps filled in later by the caller or the Miner).
+Result<DetectorConfig> MakeDetectorConfig(const DetectorOptions& opts, double fps);
+
+struct MineOptions {
+  InputOptions input;
+  DetectorOptions detector;
+  std::string json;    // "" = none, "-" = stdout
+  std::string events;  // JSON lines path
+};
+CLI::App* AddMineCommand(CLI::App& app, MineOptions* opts);
+int RunMine(const MineOptions& opts);
+
+}  // namespace motif::cli
