@@ -58,6 +58,7 @@ Status DetectorConfig::Validate() const {
   if (k < 1 || k > 4096) return InvalidArgument("K must be in 1..4096");
   if (!(epsilon >= 0) || !std::isfinite(epsilon)) return InvalidArgument("epsilon must be >= 0 (0 = auto)");
   if (!(warmup_s > 0 && warmup_s <= 3600)) return InvalidArgument("warm-up must be in (0, 3600] s");
+  if (!(continue_factor >= 1 && continue_factor <= 4)) return InvalidArgument("continue factor must be in [1, 4]");
   if (epsilon_pairs < 10) return InvalidArgument("epsilon sample must have >= 10 pairs");
   if (!(window_s >= 0) || !std::isfinite(window_s)) return InvalidArgument("window must be >= 0 s");
   if (window_s > 0) {
@@ -115,6 +116,7 @@ struct Detector::State {
   int exclusion = 60;
   std::int64_t window = 0;
   float epsilon = 0;
+  float continue_radius = 0;
   double cumulative = 0;
   FrameId processed = 0;    // frames run through the pipeline
   FrameId next_insert = 0;  // next frame to enter the index
@@ -136,6 +138,7 @@ struct Detector::State {
     exclusion = c.exclusion_frames();
     window = c.window_frames();
     epsilon = static_cast<float>(c.epsilon);
+    continue_radius = static_cast<float>(c.continue_factor) * epsilon;
     column.reserve(static_cast<std::size_t>(2 * c.k + 2));
     neighbors.resize(static_cast<std::size_t>(c.k));
     path_events.reserve(static_cast<std::size_t>(4 * c.k));
@@ -364,7 +367,7 @@ struct Detector::State {
       for (const PathTracker::Node& node : tracker.nodes()) {
         if (added >= config.k) break;
         FrameId best = -1;
-        float best_d = epsilon;
+        float best_d = continue_radius;
         for (int d = 0; d < config.branching; ++d) {
           const FrameId j = node.j + d;
           if (j > newest) break;
@@ -399,11 +402,13 @@ struct Detector::State {
       feats.insert(feats.end(), store.Get(f), store.Get(f) + encoder.dims());
     }
     const EpsilonEstimate e = EstimateEpsilon(feats, encoder.dims(), encoder.weights_squared(),
-                                              config.epsilon_pairs, config.seed);
+                                              config.epsilon_pairs, config.seed,
+                                              config.epsilon_rule, exclusion);
     epsilon = static_cast<float>(e.epsilon);
     stats.epsilon_mean = e.mean;
     stats.epsilon_stddev = e.stddev;
     if (!(epsilon > 0)) epsilon = 1e-3f;  // identical frames only: match near-identity
+    continue_radius = static_cast<float>(config.continue_factor) * epsilon;
   }
 
   void CatchUp(std::vector<MotifEvent>* events) {

@@ -235,29 +235,37 @@ float PoseDistanceBounded(const float* a, const float* b, std::span<const float>
 
 EpsilonEstimate EstimateEpsilon(std::span<const float> features, int dims,
                                 std::span<const float> weights_sq, int sample_pairs,
-                                std::uint64_t seed) {
+                                std::uint64_t seed, EpsilonRule rule, int min_gap) {
   EpsilonEstimate e;
   if (dims <= 0) return e;
   const std::size_t n = features.size() / static_cast<std::size_t>(dims);
+  const std::size_t gap = static_cast<std::size_t>(std::max(1, min_gap));
   if (n < 2 || sample_pairs <= 0) return e;
+  if (n <= gap) return EstimateEpsilon(features, dims, weights_sq, sample_pairs, seed, rule, 1);
   std::mt19937_64 rng(seed);
   std::uniform_int_distribution<std::size_t> pick(0, n - 1);
+  // j = i + gap + r (mod n), so |i - j| >= gap on the circle of frames, without rejection.
+  std::uniform_int_distribution<std::size_t> offset(0, n - 2 * std::min(gap, n / 2));
+  std::vector<float> d(static_cast<std::size_t>(sample_pairs));
   double sum = 0, sum_sq = 0;
-  int count = 0;
-  for (int s = 0; s < sample_pairs; ++s) {
+  for (auto& v : d) {
     const std::size_t i = pick(rng);
-    std::size_t j = pick(rng);
-    if (i == j) j = (j + 1) % n;
-    const double d = PoseDistance(features.data() + i * static_cast<std::size_t>(dims),
-                                  features.data() + j * static_cast<std::size_t>(dims), weights_sq);
-    sum += d;
-    sum_sq += d * d;
-    ++count;
+    const std::size_t j = (i + std::min(gap, n / 2) + offset(rng)) % n;
+    v = PoseDistance(features.data() + i * static_cast<std::size_t>(dims),
+                     features.data() + j * static_cast<std::size_t>(dims), weights_sq);
+    sum += v;
+    sum_sq += static_cast<double>(v) * v;
   }
-  e.pairs = count;
+  const double count = static_cast<double>(d.size());
+  e.pairs = sample_pairs;
   e.mean = sum / count;
   e.stddev = std::sqrt(std::max(0.0, sum_sq / count - e.mean * e.mean));
-  e.epsilon = e.mean - 2.0 * e.stddev;
+  e.paper = e.mean - 2.0 * e.stddev;
+  // Phi(-2) = 0.02275: the quantile a normal sample puts at mu - 2 sigma.
+  const auto q = static_cast<std::size_t>(0.02275 * count);
+  std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(q), d.end());
+  e.quantile = d[q];
+  e.epsilon = rule == EpsilonRule::kPaper ? e.paper : e.quantile;
   if (!(e.epsilon > 0)) e.epsilon = e.mean / 4.0;
   return e;
 }

@@ -67,7 +67,8 @@ Result<MineResult> Mine(std::span<const Clip> clips, DetectorConfig config,
       }
     }
     const EpsilonEstimate e = EstimateEpsilon(feats, enc->dims(), enc->weights_squared(),
-                                              config.epsilon_pairs, config.seed);
+                                              config.epsilon_pairs, config.seed,
+                                              config.epsilon_rule, config.exclusion_frames());
     config.epsilon = e.epsilon > 0 ? e.epsilon : 1e-3;
     result.stats.epsilon_mean = e.mean;
     result.stats.epsilon_stddev = e.stddev;

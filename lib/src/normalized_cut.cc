@@ -22,6 +22,7 @@ namespace {
 
 using Index = Eigen::Index;
 using Sparse = Eigen::SparseMatrix<double>;
+using RowSparse = Eigen::SparseMatrix<double, Eigen::RowMajor>;
 
 // Components up to this size get a full dense solve: cheap there, and exact for repeated
 // eigenvalues, which a single-vector Lanczos run can miss.
@@ -90,18 +91,18 @@ Sparse CleanSparse(const Sparse& w) {
 class ShiftedAffinityOp {
  public:
   using Scalar = double;
-  explicit ShiftedAffinityOp(const Sparse& m) : m_(m) {}
-  Index rows() const { return m_.rows(); }
-  Index cols() const { return m_.cols(); }
+  explicit ShiftedAffinityOp(const RowSparse& m) : affinity_(m) {}
+  Index rows() const { return affinity_.rows(); }
+  Index cols() const { return affinity_.cols(); }
   void perform_op(const double* x_in, double* y_out) const {
-    Eigen::Map<const Eigen::VectorXd> x(x_in, m_.cols());
-    Eigen::Map<Eigen::VectorXd> y(y_out, m_.rows());
-    y.noalias() = m_ * x;  // symmetric, so the column-major product is the row product
+    Eigen::Map<const Eigen::VectorXd> x(x_in, affinity_.cols());
+    Eigen::Map<Eigen::VectorXd> y(y_out, affinity_.rows());
+    y.noalias() = affinity_ * x;  // row-major: a gather per row, cheaper than a column scatter
     y += x;
   }
 
  private:
-  const Sparse& m_;
+  const RowSparse& affinity_;
 };
 
 // Smallest Laplacian eigenpairs of one connected component (at least one, ascending).
@@ -137,7 +138,7 @@ Spectrum SolveLanczos(const Sparse& g, const std::vector<int>& items,
                             it.value() * inv_sqrt_degree[i] * inv_sqrt_degree[it.row()]);
     }
   }
-  Sparse affinity(s, s);
+  RowSparse affinity(s, s);
   affinity.setFromTriplets(triplets.begin(), triplets.end());
   ShiftedAffinityOp op(affinity);
 

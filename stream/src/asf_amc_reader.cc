@@ -134,7 +134,8 @@ class AsfParser {
   // An unknown key that starts a line is skipped with the rest of its line (other ASF dialects
   // add keys such as bodymass); one in the middle of a line is an error (e.g. a typo in a dof
   // list), so that nothing is dropped silently.
-  std::optional<Error> SkipUnknownKey(bool line_start, std::string_view key, std::string_view where);
+  std::optional<Error> SkipUnknownKey(bool line_start, std::string_view key,
+                                      std::string_view where);
   // Segment index for a name: 0 = root, 1.. = bones in :bonedata order; -1 if unknown.
   int Lookup(std::string_view name) const;
 
@@ -150,9 +151,9 @@ class AsfParser {
   std::array<double, 3> root_orientation_{};
   std::vector<AsfBone> bones_;
   std::unordered_map<std::string, int> bone_index_;  // lower-case name -> segment index
-  std::vector<int> parent_;                         // per segment, -1 = none yet
-  std::vector<int> parent_line_;                    // :hierarchy line that set parent_
-  std::vector<std::vector<int>> children_;          // per segment, in :hierarchy order
+  std::vector<int> parent_;                          // per segment, -1 = none yet
+  std::vector<int> parent_line_;                     // :hierarchy line that set parent_
+  std::vector<std::vector<int>> children_;           // per segment, in :hierarchy order
 };
 
 bool AsfParser::AtSectionEnd() {
@@ -245,11 +246,11 @@ std::optional<Error> AsfParser::ParseUnits() {
       (IEquals(key, "mass") ? out_.mass_scale : out_.length_scale) = v;
     } else if (IEquals(key, "angle")) {
       const auto unit = s_.Next();
-      if (unit && (IEquals(*unit, "deg") || IEquals(*unit, "degree") ||
-                   IEquals(*unit, "degrees"))) {
+      if (unit &&
+          (IEquals(*unit, "deg") || IEquals(*unit, "degree") || IEquals(*unit, "degrees"))) {
         out_.degrees = true;
-      } else if (unit && (IEquals(*unit, "rad") || IEquals(*unit, "radian") ||
-                          IEquals(*unit, "radians"))) {
+      } else if (unit &&
+                 (IEquals(*unit, "rad") || IEquals(*unit, "radian") || IEquals(*unit, "radians"))) {
         out_.degrees = false;
       } else {
         return s_.Fail("expected 'deg' or 'rad' after 'angle', got " +
@@ -312,9 +313,9 @@ std::optional<Error> AsfParser::ParseBones() {
         return s_.Fail("bone block that begins on line " + std::to_string(bone.line) +
                        " is not closed: expected 'end' before " + Quote(key));
       }
-      const std::string owner = bone.name.empty() ? "the bone that begins on line " +
-                                                        std::to_string(bone.line)
-                                                  : "bone " + Quote(bone.name);
+      const std::string owner = bone.name.empty()
+                                    ? "the bone that begins on line " + std::to_string(bone.line)
+                                    : "bone " + Quote(bone.name);
       if (IEquals(key, "id")) {
         const auto id = s_.Next();
         if (!id || !ParseInt(*id)) {
@@ -368,7 +369,8 @@ std::optional<Error> AsfParser::ParseBones() {
       }
     }
     if (!closed) {
-      return s_.FailAt(bone.line, "bone block is not closed: expected 'end' before the end of file");
+      return s_.FailAt(bone.line,
+                       "bone block is not closed: expected 'end' before the end of file");
     }
     if (bone.name.empty()) return s_.FailAt(bone.line, "bone block without a 'name'");
     const std::string lower = ToLower(bone.name);
@@ -378,8 +380,10 @@ std::optional<Error> AsfParser::ParseBones() {
     const int index = static_cast<int>(bones_.size()) + 1;
     const auto [it, inserted] = bone_index_.emplace(lower, index);
     if (!inserted) {
-      return s_.FailAt(bone.line, "bone " + Quote(bone.name) + " is defined twice (first in the block on line " +
-                                      std::to_string(bones_[static_cast<std::size_t>(it->second - 1)].line) + ")");
+      return s_.FailAt(
+          bone.line, "bone " + Quote(bone.name) + " is defined twice (first in the block on line " +
+                         std::to_string(bones_[static_cast<std::size_t>(it->second - 1)].line) +
+                         ")");
     }
     bones_.push_back(std::move(bone));
   }
@@ -435,7 +439,8 @@ Result<AsfSkeleton> AsfParser::Parse() {
   while (const auto tok = s_.Next()) {
     const std::string_view key = *tok;
     if (key.front() != ':') {
-      return s_.Fail("expected a section keyword such as ':root' or ':bonedata', got " + Quote(key));
+      return s_.Fail("expected a section keyword such as ':root' or ':bonedata', got " +
+                     Quote(key));
     }
     std::optional<Error> err;
     if (IEquals(key, ":version")) {
@@ -573,10 +578,9 @@ struct Quat {
 };
 
 Quat Mul(const Quat& a, const Quat& b) {
-  return {a.w * b.w - a.x * b.x - a.y * b.y - a.z * b.z,
-          a.w * b.x + a.x * b.w + a.y * b.z - a.z * b.y,
-          a.w * b.y - a.x * b.z + a.y * b.w + a.z * b.x,
-          a.w * b.z + a.x * b.y - a.y * b.x + a.z * b.w};
+  return {
+      a.w * b.w - a.x * b.x - a.y * b.y - a.z * b.z, a.w * b.x + a.x * b.w + a.y * b.z - a.z * b.y,
+      a.w * b.y - a.x * b.z + a.y * b.w + a.z * b.x, a.w * b.z + a.x * b.y - a.y * b.x + a.z * b.w};
 }
 
 // Left-multiplies q by the rotation of `radians` about a coordinate axis (a fixed-axis step).
@@ -640,15 +644,15 @@ Result<Clip> ParseAmc(const AsfSkeleton& asf, std::string_view text, const std::
   for (std::size_t k = 0; k < joints; ++k) {
     const auto& dofs = asf.dofs[k];
     if (dofs.size() > static_cast<std::size_t>(kMaxSegmentDofs)) {
-      return Error{ErrorCode::kInvalidArgument, "segment " + Quote(sk.names[k]) + " has too many dofs",
-                   file_name, 0};
+      return Error{ErrorCode::kInvalidArgument,
+                   "segment " + Quote(sk.names[k]) + " has too many dofs", file_name, 0};
     }
     SegmentPlan& p = plan[k];
     p.dof_count = static_cast<int>(dofs.size());
     for (std::size_t i = 0; i < dofs.size(); ++i) {
       if (dofs[i] < kAsfTx || dofs[i] > kAsfL) {
-        return Error{ErrorCode::kInvalidArgument, "segment " + Quote(sk.names[k]) + " has an invalid dof code",
-                     file_name, 0};
+        return Error{ErrorCode::kInvalidArgument,
+                     "segment " + Quote(sk.names[k]) + " has an invalid dof code", file_name, 0};
       }
       p.dofs[i] = dofs[i];
     }
@@ -696,10 +700,10 @@ Result<Clip> ParseAmc(const AsfSkeleton& asf, std::string_view text, const std::
     if (frame_index < 0 || seen_count == moving) return std::nullopt;
     for (std::size_t k = 0; k < joints; ++k) {
       if (plan[k].dof_count > 0 && seen[k] != frame_index) {
-        return s.FailAt(frame_line,
-                        "frame " + std::to_string(frame_number) + " has no line for bone " +
-                            Quote(sk.names[k]) + " (every bone with dof must appear once per frame)" +
-                            (at_end ? "; the file ends inside this frame" : ""));
+        return s.FailAt(frame_line, "frame " + std::to_string(frame_number) +
+                                        " has no line for bone " + Quote(sk.names[k]) +
+                                        " (every bone with dof must appear once per frame)" +
+                                        (at_end ? "; the file ends inside this frame" : ""));
       }
     }
     return std::nullopt;
@@ -733,12 +737,12 @@ Result<Clip> ParseAmc(const AsfSkeleton& asf, std::string_view text, const std::
       if (*number < std::numeric_limits<int>::min() || *number > std::numeric_limits<int>::max()) {
         return s.FailAt(line, "frame number " + Quote(tok) + " is out of range");
       }
+      if (auto err = check_frame(false)) return *std::move(err);  // the previous frame
       if (frame_index >= 0 && *number != frame_number + 1) {
         return s.FailAt(line, "expected frame number " + std::to_string(frame_number + 1) +
                                   " after frame " + std::to_string(frame_number) + ", got " +
                                   Quote(tok) + " (frame numbers must increase by 1)");
       }
-      if (auto err = check_frame(false)) return *std::move(err);
       if (clip.rotations.size() + joints > kMaxRotations) {
         return Error{ErrorCode::kUnsupported,
                      "motion too large: more than 2^28 rotations (" +
@@ -776,7 +780,8 @@ Result<Clip> ParseAmc(const AsfSkeleton& asf, std::string_view text, const std::
                     " (not in the ASF)");
     }
     if (seen[seg] == frame_index) {
-      return s.Fail("bone " + Quote(tok) + " appears twice in frame " + std::to_string(frame_number));
+      return s.Fail("bone " + Quote(tok) + " appears twice in frame " +
+                    std::to_string(frame_number));
     }
     seen[seg] = frame_index;
     next_after[prev_seg] = seg;
@@ -802,9 +807,15 @@ Result<Clip> ParseAmc(const AsfSkeleton& asf, std::string_view text, const std::
                       DofName(p.dofs[count]) + ") of bone " + Quote(sk.names[seg]) + " in frame " +
                       std::to_string(frame_number) + ", got " + Quote(*v));
       }
+      if (std::fabs(*x) > std::numeric_limits<float>::max()) {  // stored as float
+        return s.Fail("value " + Quote(*v) + " of bone " + Quote(sk.names[seg]) + " in frame " +
+                      std::to_string(frame_number) + " does not fit a float");
+      }
       values[count++] = *x;
     }
-    if (count < static_cast<std::size_t>(p.dof_count)) return s.FailAt(line, expected_values(count));
+    if (count < static_cast<std::size_t>(p.dof_count)) {
+      return s.FailAt(line, expected_values(count));
+    }
 
     // Decode: rotations in dof order about fixed axes; the root's translations are kept.
     const std::size_t f = static_cast<std::size_t>(frame_index);

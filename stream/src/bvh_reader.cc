@@ -27,8 +27,8 @@ constexpr int kMaxChannelsPerJoint = 6;
 constexpr std::uint64_t kMaxRotations = std::uint64_t{1} << 28;
 constexpr double kDegToRad = std::numbers::pi / 180.0;
 
-constexpr std::array<std::string_view, 6> kChannelNames = {
-    "Xposition", "Yposition", "Zposition", "Xrotation", "Yrotation", "Zrotation"};
+constexpr std::array<std::string_view, 6> kChannelNames = {"Xposition", "Yposition", "Zposition",
+                                                           "Xrotation", "Yrotation", "Zrotation"};
 
 char LowerAscii(char c) { return (c >= 'A' && c <= 'Z') ? static_cast<char>(c - 'A' + 'a') : c; }
 
@@ -70,12 +70,18 @@ int ChannelKind(std::string_view name) {
   return -1;
 }
 
-// Tokens that cannot be part of a joint name: used to stop a multi-word name early and give a
-// "missing '{'" error instead of swallowing the rest of the line.
+// Tokens that end a list of channel names early (a CHANNELS count larger than its names).
 bool IsStructuralToken(std::string_view t) {
   return t == "{" || t == "}" || EqualsIgnoreCase(t, "OFFSET") || EqualsIgnoreCase(t, "CHANNELS") ||
-         EqualsIgnoreCase(t, "JOINT") || EqualsIgnoreCase(t, "ROOT") || EqualsIgnoreCase(t, "End") ||
-         EqualsIgnoreCase(t, "MOTION");
+         EqualsIgnoreCase(t, "JOINT") || EqualsIgnoreCase(t, "ROOT") ||
+         EqualsIgnoreCase(t, "End") || EqualsIgnoreCase(t, "MOTION");
+}
+
+// Words that cannot continue a multi-word joint name: a missing '{' then gives a clear error
+// instead of swallowing the line. Exact case, so joints may be called "root" or "end".
+bool EndsJointName(std::string_view t) {
+  return t == "{" || t == "}" || t == "OFFSET" || t == "CHANNELS" || t == "JOINT" || t == "ROOT" ||
+         t == "End" || t == "MOTION";
 }
 
 // Why a motion token is not a usable number, for the error message.
@@ -160,7 +166,7 @@ class HierarchyParser {
 std::optional<Error> HierarchyParser::OpenJoint(std::string_view keyword, int parent) {
   const int keyword_line = s_.line();
   auto tok = s_.Next();
-  if (!tok || IsStructuralToken(*tok)) {
+  if (!tok || *tok == "{" || *tok == "}") {
     return s_.Fail("expected a joint name after " + std::string(keyword) + ", got " + Got(tok));
   }
   std::string name;
@@ -175,7 +181,7 @@ std::optional<Error> HierarchyParser::OpenJoint(std::string_view keyword, int pa
     const bool new_line = s_.NextIsOnNewLine();
     tok = s_.Next();
     if (tok && *tok == "{") break;
-    if (!tok || new_line || IsStructuralToken(*tok)) {
+    if (!tok || new_line || EndsJointName(*tok)) {
       return s_.Fail("expected '{' after joint name '" + name + "', got " + Got(tok));
     }
   }
@@ -229,7 +235,9 @@ std::optional<Error> HierarchyParser::ParseChannels(int joint) {
   const std::string who = "joint '" + h_.skeleton.names[static_cast<std::size_t>(joint)] + "'";
   auto tok = s_.Next();
   const auto count = tok ? ParseInt(*tok) : std::nullopt;
-  if (!count) return s_.Fail("expected a channel count after CHANNELS of " + who + ", got " + Got(tok));
+  if (!count) {
+    return s_.Fail("expected a channel count after CHANNELS of " + who + ", got " + Got(tok));
+  }
   if (*count < 0 || *count > kMaxChannelsPerJoint) {
     return s_.Fail("CHANNELS count of " + who + " must be 0..6, got " + ToStr(*count));
   }
@@ -247,10 +255,12 @@ std::optional<Error> HierarchyParser::ParseChannels(int joint) {
     if (kind < 0) {
       if (!tok || IsStructuralToken(*tok)) {
         return s_.Fail("CHANNELS " + ToStr(ch.count) + " of " + who + " lists only " + ToStr(i) +
-                       " channel names: expected channel name " + ToStr(i + 1) + ", got " + Got(tok));
+                       " channel names: expected channel name " + ToStr(i + 1) + ", got " +
+                       Got(tok));
       }
-      return s_.Fail("unknown channel name " + Quote(*tok) + " in CHANNELS of " + who +
-                     ", expected one of Xposition Yposition Zposition Xrotation Yrotation Zrotation");
+      return s_.Fail(
+          "unknown channel name " + Quote(*tok) + " in CHANNELS of " + who +
+          ", expected one of Xposition Yposition Zposition Xrotation Yrotation Zrotation");
     }
     const unsigned bit = 1u << static_cast<unsigned>(kind);
     if ((seen & bit) != 0) {
@@ -301,8 +311,8 @@ Result<BvhHierarchy> HierarchyParser::Parse() {
       }
     } else if (EqualsIgnoreCase(t, "MOTION")) {
       const Block& b = stack_.back();
-      return s_.Fail("unbalanced braces: expected '}' to close " + Describe(b) + " (opened on line " +
-                     ToStr(b.open_line) + ") before MOTION");
+      return s_.Fail("unbalanced braces: expected '}' to close " + Describe(b) +
+                     " (opened on line " + ToStr(b.open_line) + ") before MOTION");
     } else if (stack_.back().end_site) {
       Block& b = stack_.back();
       if (EqualsIgnoreCase(t, "OFFSET") && !b.has_offset) {
@@ -334,6 +344,10 @@ Result<BvhHierarchy> HierarchyParser::Parse() {
       } else if (t == "}") {
         err = CloseBlock();
       } else if (ChannelKind(t) >= 0) {
+        if (!b.has_channels) {
+          return s_.Fail("unexpected channel name " + Quote(t) + " in " + Describe(b) +
+                         ": expected CHANNELS <count> before channel names");
+        }
         return s_.Fail("unexpected channel name " + Quote(t) + " in " + Describe(b) +
                        ": more names than its CHANNELS count " +
                        ToStr(h_.channels[static_cast<std::size_t>(joint)].count));
@@ -396,9 +410,8 @@ void DecodeBvhFrame(const BvhHierarchy& hierarchy, const double* values,
     if (n == 0) {
       rotations->push_back(Eigen::Quaternionf::Identity());
     } else {
-      const Eigen::Quaterniond q =
-          IntrinsicEuler(std::span<const Axis>(axes.data(), n),
-                         std::span<const double>(radians.data(), n));
+      const Eigen::Quaterniond q = IntrinsicEuler(std::span<const Axis>(axes.data(), n),
+                                                  std::span<const double>(radians.data(), n));
       rotations->push_back(q.cast<float>().normalized());
     }
   }
@@ -441,7 +454,7 @@ Result<Clip> ParseBvh(std::string_view text, const std::string& file_name) {
   // MOTION header: "Frames: N" and "Frame Time: dt", in either order.
   std::optional<long long> frames;
   std::optional<double> frame_time;
-  std::string_view last = "MOTION";
+  std::string_view last = text.substr(text.size());  // last header token, for `remaining`
   for (int entry = 0; entry < 2; ++entry) {
     auto tok = s.Next();
     if (!tok) {
@@ -486,14 +499,15 @@ Result<Clip> ParseBvh(std::string_view text, const std::string& file_name) {
   }
   // Reserve from Frames:, but never more than the rest of the text could hold (a value needs a
   // character and a separator), so a lying header cannot allocate gigabytes.
-  const auto remaining = static_cast<std::uint64_t>(text.data() + text.size() - (last.data() + last.size()));
+  const auto remaining =
+      static_cast<std::uint64_t>(text.data() + text.size() - (last.data() + last.size()));
   const std::uint64_t possible =
-      channel_count == 0 ? 0
-                         : (remaining + 1) / (2 * static_cast<std::uint64_t>(channel_count));
+      channel_count == 0 ? 0 : (remaining + 1) / (2 * static_cast<std::uint64_t>(channel_count));
   const std::uint64_t reserve_frames = std::min(static_cast<std::uint64_t>(*frames), possible);
   if (joints > 0 && reserve_frames > kMaxRotations / joints) {
     return Error{ErrorCode::kUnsupported,
-                 "clip too large: " + ToStr(*frames) + " frames x " + ToStr(static_cast<long long>(joints)) +
+                 "clip too large: " + ToStr(*frames) + " frames x " +
+                     ToStr(static_cast<long long>(joints)) +
                      " joints exceeds the reader's limit of 2^28 rotations",
                  file_name, header_line};
   }
@@ -515,8 +529,9 @@ Result<Clip> ParseBvh(std::string_view text, const std::string& file_name) {
       }
       const auto v = ParseValue(*tok);
       if (!v) {
-        return s.Fail("expected a number for channel " + ToStr(c + 1) + " of frame " + ToStr(f + 1) +
-                      " (" + DescribeChannel(h, c) + "), got " + Quote(*tok) + NumberProblem(*tok));
+        return s.Fail("expected a number for channel " + ToStr(c + 1) + " of frame " +
+                      ToStr(f + 1) + " (" + DescribeChannel(h, c) + "), got " + Quote(*tok) +
+                      NumberProblem(*tok));
       }
       values[static_cast<std::size_t>(c)] = *v;
     }
@@ -528,8 +543,8 @@ Result<Clip> ParseBvh(std::string_view text, const std::string& file_name) {
   if (auto extra = s.Next()) {
     const int extra_line = s.line();
     if (!ParseDouble(*extra)) {
-      return s.Fail("expected end of file after frame " + ToStr(*frames) + " (Frames: " +
-                    ToStr(*frames) + "), got " + Quote(*extra));
+      return s.Fail("expected end of file after frame " + ToStr(*frames) +
+                    " (Frames: " + ToStr(*frames) + "), got " + Quote(*extra));
     }
     long long more = 1;
     while (s.Next()) ++more;

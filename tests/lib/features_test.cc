@@ -229,7 +229,11 @@ TEST(EstimateEpsilon, MeanMinusTwoSigmaAndSeeded) {
   EXPECT_EQ(e1.epsilon, e2.epsilon);
   EXPECT_EQ(e1.pairs, 5000);
   EXPECT_GT(e1.mean, 0);
-  EXPECT_NEAR(e1.epsilon, std::max(e1.mean - 2 * e1.stddev, e1.mean / 4), 1e-12);
+  EXPECT_NEAR(e1.paper, e1.mean - 2 * e1.stddev, 1e-12);
+  const auto ep = EstimateEpsilon(f, enc->dims(), enc->weights_squared(), 5000, 42, EpsilonRule::kPaper);
+  EXPECT_NEAR(ep.epsilon, ep.paper > 0 ? ep.paper : ep.mean / 4, 1e-12);
+  // The default rule is the 2.28% quantile of the sample: ~2.3% of the sampled pairs lie below.
+  EXPECT_EQ(e1.epsilon, e1.quantile);
   // Brute-force mean over all pairs agrees with the sample within a few percent.
   double sum = 0;
   int cnt = 0;
@@ -237,6 +241,25 @@ TEST(EstimateEpsilon, MeanMinusTwoSigmaAndSeeded) {
     for (int j = i + 1; j < n; ++j, ++cnt)
       sum += PoseDistance(f.data() + i * enc->dims(), f.data() + j * enc->dims(), enc->weights_squared());
   EXPECT_NEAR(e1.mean, sum / cnt, 0.03 * sum / cnt);
+  int below = 0;
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j)
+      below += PoseDistance(f.data() + i * enc->dims(), f.data() + j * enc->dims(), enc->weights_squared()) <= e1.quantile;
+  EXPECT_NEAR(static_cast<double>(below) / cnt, 0.02275, 0.01);
+}
+
+TEST(EstimateEpsilon, QuantileStaysPositiveOnSkewedSamples) {
+  // 90% of frames hold one pose, 10% are far away: mu - 2 sigma is negative, the quantile not.
+  std::vector<float> f;
+  for (int i = 0; i < 200; ++i) {
+    const float a = i % 10 == 0 ? 1.4f : 0.01f * static_cast<float>(i % 7);
+    const Eigen::Quaternionf q(Eigen::AngleAxisf(a, Eigen::Vector3f::UnitX()));
+    f.insert(f.end(), {q.x(), q.y(), q.z(), q.w()});
+  }
+  const std::vector<float> wsq = {1.0f};
+  const auto e = EstimateEpsilon(f, 4, wsq, 4000, 3);
+  EXPECT_GT(e.epsilon, 0);
+  EXPECT_LT(e.epsilon, 0.1);
 }
 
 TEST(EstimateEpsilon, IdenticalFramesFallBack) {

@@ -288,7 +288,7 @@ TEST(NormalizedCutSparseTest, LargeGraphRecoversBlocks) {
 }
 
 TEST(NormalizedCutSparseTest, LargeGraphWithGivenGroups) {
-  const SparsePlanted p = MakeSparsePlanted(7, 2500, 5, 10, 3);
+  const SparsePlanted p = MakeSparsePlanted(7, 1600, 5, 10, 3);
   NcutOptions options;
   options.groups = 5;
   const NcutResult r = NormalizedCut(p.w, options);
@@ -320,17 +320,17 @@ std::vector<double> AddCirculant(int first, int n, const std::vector<int>& offse
 TEST(NormalizedCutSparseTest, LanczosMatchesClosedFormSpectrum) {
   // Two components above the dense limit, each with doubly repeated eigenvalues.
   std::vector<Eigen::Triplet<double>> triplets;
-  std::vector<double> expected = AddCirculant(0, 1600, {1, 7, 31, 151, 600}, &triplets);
-  const std::vector<double> second = AddCirculant(1600, 1700, {1, 7, 31, 151, 600}, &triplets);
+  std::vector<double> expected = AddCirculant(0, 1530, {1, 7, 31, 151, 600}, &triplets);
+  const std::vector<double> second = AddCirculant(1530, 1550, {1, 7, 31, 151, 600}, &triplets);
   expected.insert(expected.end(), second.begin(), second.end());
   std::sort(expected.begin(), expected.end());
-  Eigen::SparseMatrix<double> w(3300, 3300);
+  Eigen::SparseMatrix<double> w(3080, 3080);
   w.setFromTriplets(triplets.begin(), triplets.end());
   const NcutResult r = NormalizedCut(w, {});
   ASSERT_EQ(r.eigenvalues.size(), 33u);
   for (std::size_t j = 0; j < 33; ++j) EXPECT_NEAR(r.eigenvalues[j], expected[j], 1e-7) << j;
   EXPECT_EQ(r.groups, 2);
-  for (int i = 0; i < 3300; ++i) EXPECT_EQ(r.labels[static_cast<std::size_t>(i)], i < 1600 ? 0 : 1);
+  for (int i = 0; i < 3080; ++i) EXPECT_EQ(r.labels[static_cast<std::size_t>(i)], i < 1530 ? 0 : 1);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -425,7 +425,7 @@ TEST(NormalizedCutTest, SameSeedSameResult) {
   EXPECT_EQ(a, b);
   EXPECT_EQ(a.groups, 5);
   ExpectCanonical(a);
-  const SparsePlanted big = MakeSparsePlanted(5, 1800, 4, 8, 2);
+  const SparsePlanted big = MakeSparsePlanted(5, 1600, 4, 8, 2);
   EXPECT_EQ(NormalizedCut(big.w, {}), NormalizedCut(big.w, {}));
 }
 

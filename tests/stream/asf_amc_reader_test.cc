@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "motif/stream/asf_amc_reader.h"
 
+#include <gtest/gtest.h>
+
 #include <atomic>
 #include <cmath>
 #include <filesystem>
@@ -9,8 +11,6 @@
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "motif/stream/motion_file.h"
 #include "support/test_data.h"
@@ -171,7 +171,7 @@ TEST(AsfParse, SkeletonLayout) {
   EXPECT_EQ(sk.parents, (std::vector<int>{-1, 0, 1, 2, 0}));
   EXPECT_TRUE(sk.IsValid());
   EXPECT_TRUE(sk.offsets[0].isZero());
-  EXPECT_TRUE(sk.offsets[1].isZero());  // child of root
+  EXPECT_TRUE(sk.offsets[1].isZero());                             // child of root
   EXPECT_TRUE(sk.offsets[2].isApprox(Eigen::Vector3f(0, -2, 0)));  // Hip's direction * length
   EXPECT_TRUE(sk.offsets[3].isApprox(Eigen::Vector3f(3, -4, 0)));  // thigh's
   EXPECT_TRUE(sk.offsets[4].isZero());
@@ -270,8 +270,8 @@ TEST(AmcParse, RadiansFromAsfUnits) {
 TEST(AmcParse, RadiansHeaderOverridesDegreesAsf) {
   auto asf = ParseAsf(kAsf, "t.asf");
   ASSERT_TRUE(asf.ok()) << asf.error().ToString();
-  auto clip = ParseAmc(*asf, ":RADIANS\n1\nroot 0 0 0 0 0 0\nthigh 0 1\nshin 0 0 0\narm 0 0\n",
-                       "t.amc", 0);
+  auto clip =
+      ParseAmc(*asf, ":RADIANS\n1\nroot 0 0 0 0 0 0\nthigh 0 1\nshin 0 0 0\narm 0 0\n", "t.amc", 0);
   ASSERT_TRUE(clip.ok()) << clip.error().ToString();
   EXPECT_LT(MaxDiff(clip->Pose(0)[2], Conjugate(ThighC(), Rx(180 / M_PI))), 1e-5);
 }
@@ -279,9 +279,11 @@ TEST(AmcParse, RadiansHeaderOverridesDegreesAsf) {
 TEST(AmcParse, SegmentWithoutDofMayAppearEmpty) {
   auto asf = ParseAsf(kAsf, "t.asf");
   ASSERT_TRUE(asf.ok());
-  auto clip = ParseAmc(*asf, "1\nroot 0 0 0 0 0 0\nhip\nthigh 0 0\nshin 0 0 0\narm 0 0\n", "t.amc", 0);
+  auto clip =
+      ParseAmc(*asf, "1\nroot 0 0 0 0 0 0\nhip\nthigh 0 0\nshin 0 0 0\narm 0 0\n", "t.amc", 0);
   ASSERT_TRUE(clip.ok()) << clip.error().ToString();
-  auto bad = ParseAmc(*asf, "1\nroot 0 0 0 0 0 0\nhip 4\nthigh 0 0\nshin 0 0 0\narm 0 0\n", "t.amc", 0);
+  auto bad =
+      ParseAmc(*asf, "1\nroot 0 0 0 0 0 0\nhip 4\nthigh 0 0\nshin 0 0 0\narm 0 0\n", "t.amc", 0);
   ASSERT_FALSE(bad.ok());
   EXPECT_EQ(bad.error().line, 3);
   EXPECT_NE(bad.error().message.find("expected 0 values for bone 'Hip' in frame 1, got 1"),
@@ -310,11 +312,11 @@ AmcError ParseBadAmc(const std::string& amc) {
 
 const char* const kGoodFrame1 = "1\nroot 0 0 0 0 0 0\nthigh 0 0\nshin 0 0 0\narm 0 0\n";
 
-#define EXPECT_AMC_ERROR(amc, want_line, substring)                                   \
-  do {                                                                                \
-    const AmcError e = ParseBadAmc(amc);                                              \
-    EXPECT_EQ(e.line, want_line) << e.message;                                        \
-    EXPECT_NE(e.message.find(substring), std::string::npos) << e.message;             \
+#define EXPECT_AMC_ERROR(amc, want_line, substring)                       \
+  do {                                                                    \
+    const AmcError e = ParseBadAmc(amc);                                  \
+    EXPECT_EQ(e.line, want_line) << e.message;                            \
+    EXPECT_NE(e.message.find(substring), std::string::npos) << e.message; \
   } while (false)
 
 TEST(AmcErrors, Empty) {
@@ -353,6 +355,8 @@ TEST(AmcErrors, NanAndInfinity) {
   EXPECT_AMC_ERROR("1\nroot 0 0 0 0 0 0\nthigh nan 0\nshin 1 2 3\narm 0 0\n", 3, "got 'nan'");
   EXPECT_AMC_ERROR("1\nroot 0 0 0 0 0 0\nthigh 0 0\nshin 1 2 3\narm -inf 0\n", 5, "got '-inf'");
   EXPECT_AMC_ERROR("1\nroot 0 1e999 0 0 0 0\nthigh 0 0\nshin 1 2 3\narm 0 0\n", 2, "got '1e999'");
+  EXPECT_AMC_ERROR("1\nroot 0 1e300 0 0 0 0\nthigh 0 0\nshin 1 2 3\narm 0 0\n", 2,
+                   "does not fit a float");
 }
 
 TEST(AmcErrors, UnknownBone) {
@@ -374,6 +378,9 @@ TEST(AmcErrors, BadFrameNumbers) {
   const std::string two = std::string(kGoodFrame1) + "3\nroot 0 0 0 0 0 0\n";
   EXPECT_AMC_ERROR(two, 6, "expected frame number 2 after frame 1, got '3'");
   EXPECT_AMC_ERROR(std::string(kGoodFrame1) + "1\n", 6, "expected frame number 2");
+  // An incomplete frame is reported before a wrong number of the frame after it.
+  EXPECT_AMC_ERROR(std::string(kGoodFrame1) + "2\nroot 0 0 0 0 0 0\n5\n", 6,
+                   "frame 2 has no line for bone 'thigh'");
   EXPECT_AMC_ERROR("1 root\n", 1, "alone on its line");
   EXPECT_AMC_ERROR(":DEGREES\nroot 0 0 0 0 0 0\n", 2, "expected a frame number");
   EXPECT_AMC_ERROR("frame1\n", 1, "expected a frame number");
@@ -407,11 +414,11 @@ AsfError ParseBadAsf(const std::string& text) {
   return {asf.error().line, asf.error().message};
 }
 
-#define EXPECT_ASF_ERROR(text, want_line, substring)                                  \
-  do {                                                                                \
-    const AsfError e = ParseBadAsf(text);                                             \
-    EXPECT_EQ(e.line, want_line) << e.message;                                        \
-    EXPECT_NE(e.message.find(substring), std::string::npos) << e.message;             \
+#define EXPECT_ASF_ERROR(text, want_line, substring)                      \
+  do {                                                                    \
+    const AsfError e = ParseBadAsf(text);                                 \
+    EXPECT_EQ(e.line, want_line) << e.message;                            \
+    EXPECT_NE(e.message.find(substring), std::string::npos) << e.message; \
   } while (false)
 
 const char* const kRoot = ":root\n order TX TY TZ RX RY RZ\n axis XYZ\n";
@@ -435,8 +442,7 @@ TEST(AsfErrors, UnclosedBoneBlock) {
 }
 
 TEST(AsfErrors, DuplicateBoneAndDof) {
-  EXPECT_ASF_ERROR(std::string(kRoot) +
-                       ":bonedata\n begin\n name a\n end\n begin\n name A\n end\n",
+  EXPECT_ASF_ERROR(std::string(kRoot) + ":bonedata\n begin\n name a\n end\n begin\n name A\n end\n",
                    8, "bone 'A' is defined twice");
   EXPECT_ASF_ERROR(std::string(kRoot) + ":bonedata\n begin\n name a\n dof rx ry rx\n end\n", 7,
                    "dof 'rx' listed twice");
@@ -447,8 +453,8 @@ const char* const kTwoBones = ":bonedata\n begin\n name a\n end\n begin\n name b
 TEST(AsfErrors, UnknownNameInHierarchy) {
   EXPECT_ASF_ERROR(std::string(kRoot) + kTwoBones + ":hierarchy\n begin\n root a c\n end\n", 13,
                    "unknown segment 'c' in :hierarchy");
-  EXPECT_ASF_ERROR(std::string(kRoot) + kTwoBones + ":hierarchy\n begin\n root a\n x b\n end\n",
-                   14, "unknown segment 'x'");
+  EXPECT_ASF_ERROR(std::string(kRoot) + kTwoBones + ":hierarchy\n begin\n root a\n x b\n end\n", 14,
+                   "unknown segment 'x'");
 }
 
 TEST(AsfErrors, ChildListedTwice) {
@@ -474,13 +480,13 @@ TEST(AsfErrors, BadValues) {
                    "unexpected 'rw' in bone 'a'");
   EXPECT_ASF_ERROR(":root\n order\n axis XYZ\n", 2, "expected root order tokens");
   EXPECT_ASF_ERROR(":root\n axis XQZ\n", 2, "expected an axis order");
-  EXPECT_ASF_ERROR(std::string(kRoot) + ":bonedata\n begin\n name a\n direction 1 nan 0\n end\n",
-                   7, "got 'nan'");
-  EXPECT_ASF_ERROR(std::string(kRoot) + ":bonedata\n begin\n name a\n axis 0 0 0 dof rx\n end\n",
-                   7, "expected an axis order such as XYZ");
-  EXPECT_ASF_ERROR(std::string(kRoot) +
-                       ":bonedata\n begin\n name a\n dof rx ry\n limits (0 1)\n end\n",
-                   8, "expected 2 (min max) pairs");
+  EXPECT_ASF_ERROR(std::string(kRoot) + ":bonedata\n begin\n name a\n direction 1 nan 0\n end\n", 7,
+                   "got 'nan'");
+  EXPECT_ASF_ERROR(std::string(kRoot) + ":bonedata\n begin\n name a\n axis 0 0 0 dof rx\n end\n", 7,
+                   "expected an axis order such as XYZ");
+  EXPECT_ASF_ERROR(
+      std::string(kRoot) + ":bonedata\n begin\n name a\n dof rx ry\n limits (0 1)\n end\n", 8,
+      "expected 2 (min max) pairs");
 }
 
 // ----- FindAsfFor / ReadAsfAmc with temporary folders. -----
@@ -604,8 +610,8 @@ void ExpectCmuClip(const Clip& clip, std::size_t frames, const std::string& what
   std::size_t bad = 0;
   for (const auto& r : clip.rotations) {
     const float* q = r.coeffs().data();
-    const double n2 = double{q[0]} * q[0] + double{q[1]} * q[1] + double{q[2]} * q[2] +
-                      double{q[3]} * q[3];
+    const double n2 =
+        double{q[0]} * q[0] + double{q[1]} * q[1] + double{q[2]} * q[2] + double{q[3]} * q[3];
     if (!std::isfinite(n2) || std::fabs(n2 - 1.0) > 2e-5) ++bad;
   }
   EXPECT_EQ(bad, 0u) << what;
@@ -631,23 +637,54 @@ TEST(AsfAmcRealData, EveryCmuFileParsesWithItsFrameCount) {
   MOTIF_REQUIRE_SHARED_DATA();
   // Frame counts from /work/shared/data/README.md.
   const std::vector<std::pair<std::string, std::size_t>> kFiles = {
-      {"gsimchoni/backflip.amc", 247},  {"gsimchoni/charleston1.amc", 506},
-      {"gsimchoni/charleston2.amc", 546}, {"gsimchoni/lambada.amc", 2180},
-      {"gsimchoni/pirouette.amc", 591}, {"gsimchoni/zombie.amc", 1558},
-      {"05/05_01.amc", 598},  {"05/05_02.amc", 1123}, {"05/05_03.amc", 434},
-      {"05/05_04.amc", 1199}, {"05/05_05.amc", 915},  {"05/05_06.amc", 885},
-      {"05/05_07.amc", 1191}, {"05/05_08.amc", 721},  {"05/05_09.amc", 1143},
-      {"05/05_10.amc", 817},  {"05/05_11.amc", 591},  {"05/05_12.amc", 1354},
-      {"05/05_13.amc", 1095}, {"05/05_14.amc", 642},  {"05/05_15.amc", 540},
-      {"05/05_16.amc", 525},  {"05/05_17.amc", 1043}, {"05/05_18.amc", 1829},
-      {"05/05_19.amc", 860},  {"05/05_20.amc", 1095}, {"55/55_12.amc", 2075},
-      {"55/55_25.amc", 3188}, {"55/55_27.amc", 5003}, {"60/60_01.amc", 2242},
-      {"60/60_02.amc", 2101}, {"60/60_03.amc", 1830}, {"60/60_04.amc", 1871},
-      {"60/60_05.amc", 1678}, {"60/60_06.amc", 1772}, {"60/60_07.amc", 2071},
-      {"60/60_08.amc", 3421}, {"60/60_09.amc", 2575}, {"60/60_10.amc", 1197},
-      {"60/60_11.amc", 2108}, {"60/60_12.amc", 1690}, {"60/60_13.amc", 2271},
-      {"60/60_14.amc", 1949}, {"60/60_15.amc", 2140}, {"61/61_01.amc", 2242},
-      {"61/61_02.amc", 2101}, {"61/61_03.amc", 1830}, {"61/61_04.amc", 1871},
+      {"gsimchoni/backflip.amc", 247},
+      {"gsimchoni/charleston1.amc", 506},
+      {"gsimchoni/charleston2.amc", 546},
+      {"gsimchoni/lambada.amc", 2180},
+      {"gsimchoni/pirouette.amc", 591},
+      {"gsimchoni/zombie.amc", 1558},
+      {"05/05_01.amc", 598},
+      {"05/05_02.amc", 1123},
+      {"05/05_03.amc", 434},
+      {"05/05_04.amc", 1199},
+      {"05/05_05.amc", 915},
+      {"05/05_06.amc", 885},
+      {"05/05_07.amc", 1191},
+      {"05/05_08.amc", 721},
+      {"05/05_09.amc", 1143},
+      {"05/05_10.amc", 817},
+      {"05/05_11.amc", 591},
+      {"05/05_12.amc", 1354},
+      {"05/05_13.amc", 1095},
+      {"05/05_14.amc", 642},
+      {"05/05_15.amc", 540},
+      {"05/05_16.amc", 525},
+      {"05/05_17.amc", 1043},
+      {"05/05_18.amc", 1829},
+      {"05/05_19.amc", 860},
+      {"05/05_20.amc", 1095},
+      {"55/55_12.amc", 2075},
+      {"55/55_25.amc", 3188},
+      {"55/55_27.amc", 5003},
+      {"60/60_01.amc", 2242},
+      {"60/60_02.amc", 2101},
+      {"60/60_03.amc", 1830},
+      {"60/60_04.amc", 1871},
+      {"60/60_05.amc", 1678},
+      {"60/60_06.amc", 1772},
+      {"60/60_07.amc", 2071},
+      {"60/60_08.amc", 3421},
+      {"60/60_09.amc", 2575},
+      {"60/60_10.amc", 1197},
+      {"60/60_11.amc", 2108},
+      {"60/60_12.amc", 1690},
+      {"60/60_13.amc", 2271},
+      {"60/60_14.amc", 1949},
+      {"60/60_15.amc", 2140},
+      {"61/61_01.amc", 2242},
+      {"61/61_02.amc", 2101},
+      {"61/61_03.amc", 1830},
+      {"61/61_04.amc", 1871},
       {"61/61_05.amc", 1678},
   };
   // The table must cover every .amc on disk.
@@ -690,8 +727,9 @@ TEST(AsfAmcRealData, FirstFrameOf0501MatchesHandComputedRotation) {
   // ltibia has only rx: "ltibia 30.0825", axis 0 0 20.
   const int ltibia = sk.Find("ltibia");
   ASSERT_GE(ltibia, 0);
-  EXPECT_LT(MaxDiff(clip->Pose(0)[static_cast<std::size_t>(ltibia)], Conjugate(Rz(20), Rx(30.0825))),
-            1e-5);
+  EXPECT_LT(
+      MaxDiff(clip->Pose(0)[static_cast<std::size_t>(ltibia)], Conjugate(Rz(20), Rx(30.0825))),
+      1e-5);
 }
 
 TEST(AsfAmcRealData, PirouetteEquals0511) {
@@ -708,7 +746,8 @@ TEST(AsfAmcRealData, PirouetteEquals0511) {
   // same frame C up to rounding, so compare as rotations with a float tolerance.
   double worst = 0;
   for (std::size_t i = 0; i < a->rotations.size(); ++i) {
-    worst = std::max(worst, 1.0 - std::fabs(static_cast<double>(a->rotations[i].dot(b->rotations[i]))));
+    worst =
+        std::max(worst, 1.0 - std::fabs(static_cast<double>(a->rotations[i].dot(b->rotations[i]))));
   }
   EXPECT_LT(worst, 1e-6);
 }

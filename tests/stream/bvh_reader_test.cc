@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "motif/stream/bvh_reader.h"
 
+#include <gtest/gtest.h>
+
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -13,8 +15,6 @@
 #include <string_view>
 #include <utility>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "motif/stream/text_scanner.h"
 #include "support/test_data.h"
@@ -134,12 +134,16 @@ TEST(BvhReader, BracesAndNamesSplitOverLines) {
   ExpectRotation(Rot(*r, 0, 1), Identity3(), "chest (0 channels)");
 }
 
-TEST(BvhReader, MultiWordJointNamesOnOneLine) {
+TEST(BvhReader, MultiWordAndKeywordLikeJointNames) {
   const auto r = Parse(
-      "HIERARCHY\nROOT Bip01\n{\nOFFSET 0 0 0\nCHANNELS 0\nJOINT Bip01 L Thigh\n{\nOFFSET 1 0 0\n"
-      "}\n}\nMOTION\nFrames: 0\nFrame Time: 0.1\n");
+      "HIERARCHY\nROOT Bip01\n{\nOFFSET 0 0 0\nCHANNELS 0\n"
+      "JOINT Bip01 L Thigh\n{\nOFFSET 1 0 0\n}\n"
+      "JOINT root { OFFSET 0 0 0 }\n"
+      "JOINT End\n{\nOFFSET 0 0 0\n}\n}\n"
+      "MOTION\nFrames: 0\nFrame Time: 0.1\n");
   ASSERT_TRUE(r.ok()) << r.error().ToString();
-  EXPECT_EQ(r->skeleton.names, (std::vector<std::string>{"Bip01", "Bip01 L Thigh"}));
+  EXPECT_EQ(r->skeleton.names, (std::vector<std::string>{"Bip01", "Bip01 L Thigh", "root", "End"}));
+  EXPECT_EQ(r->skeleton.parents, (std::vector<int>{-1, 0, 0, 0}));
   EXPECT_EQ(r->frame_count(), 0u);
 }
 
@@ -248,7 +252,8 @@ ROOT joint_Root
 MOTION
 Frames:	1
 Frame Time:	0.0333333
-0 0 0 0 0 -0 -0.53398 93.523 -9.02016 88.9893 -5.14473 4.5493 15.7357 5.1072e-06 -5.51765e-07 90.4797 85.4553 -90.559
+0 0 0 0 0 -0 -0.53398 93.523 -9.02016 88.9893 -5.14473 4.5493
+15.7357 5.1072e-06 -5.51765e-07 90.4797 85.4553 -90.559
 )");
   ASSERT_TRUE(r.ok()) << r.error().ToString();
   EXPECT_EQ(r->channel_count, 18);
@@ -378,9 +383,9 @@ TEST(BvhReader, LeadingDotAndExponentNumbers) {
 
 TEST(BvhReader, GluedAndSpacedMotionHeaderForms) {
   const std::string hier = "HIERARCHY ROOT R { OFFSET 0 0 0 CHANNELS 1 Xrotation }\nMOTION\n";
-  for (const char* header :
-       {"Frames: 2\nFrame Time: 0.5\n", "Frames:2\nFrame Time:0.5\n", "Frames : 2\nFrame Time : 0.5\n",
-        "FRAMES: 2\nframe time: 0.5\n", "Frames:\t2\nFrameTime:\t0.5\n", "Frame Time: 0.5\nFrames: 2\n"}) {
+  for (const char* header : {"Frames: 2\nFrame Time: 0.5\n", "Frames:2\nFrame Time:0.5\n",
+                             "Frames : 2\nFrame Time : 0.5\n", "FRAMES: 2\nframe time: 0.5\n",
+                             "Frames:\t2\nFrameTime:\t0.5\n", "Frame Time: 0.5\nFrames: 2\n"}) {
     SCOPED_TRACE(header);
     const auto r = Parse(hier + header + "1\n2\n");
     ASSERT_TRUE(r.ok()) << r.error().ToString();
@@ -405,7 +410,8 @@ TEST(BvhReader, VeryLongLine) {
   constexpr int kFrames = 100000;
   std::string text =
       "HIERARCHY ROOT R { OFFSET 0 0 0 CHANNELS 3 Xrotation Yrotation Zrotation }\n"
-      "MOTION\nFrames: " + std::to_string(kFrames) + "\nFrame Time: 0.01\n";
+      "MOTION\nFrames: " +
+      std::to_string(kFrames) + "\nFrame Time: 0.01\n";
   for (int f = 0; f < kFrames; ++f) text += (f % 2 == 0) ? "10 20 30 " : "-5 0.5 90 ";
   text += "\n";  // about 1 MB on one line
   const auto r = Parse(text);
@@ -437,45 +443,38 @@ TEST(BvhReader, HierarchyAloneAndDecodeFrame) {
 }
 
 TEST(BvhReader, ZeroFramesIsAnEmptyClip) {
-  const auto r = Parse("HIERARCHY ROOT R { OFFSET 0 0 0 CHANNELS 1 Xrotation } MOTION Frames: 0 "
-                       "Frame Time: 0.1");
+  const auto r = Parse(
+      "HIERARCHY ROOT R { OFFSET 0 0 0 CHANNELS 1 Xrotation } MOTION Frames: 0 "
+      "Frame Time: 0.1");
   ASSERT_TRUE(r.ok()) << r.error().ToString();
   EXPECT_EQ(r->frame_count(), 0u);
   EXPECT_TRUE(r->rotations.empty());
 }
 
 TEST(BvhReader, ByteOrderMark) {
-  const auto r = Parse("\xEF\xBB\xBFHIERARCHY ROOT R { OFFSET 0 0 0 CHANNELS 1 Xrotation } MOTION "
-                       "Frames: 1 Frame Time: 0.1 5");
+  const auto r = Parse(
+      "\xEF\xBB\xBFHIERARCHY ROOT R { OFFSET 0 0 0 CHANNELS 1 Xrotation } MOTION "
+      "Frames: 1 Frame Time: 0.1 5");
   ASSERT_TRUE(r.ok()) << r.error().ToString();
   ExpectRotation(Rot(*r, 0, 0), Rx(5), "bom");
 }
 
 // ---------------------------------------------------------------------------------------------
-// Malformed inputs: one test per rule. Reference text (line numbers in comments):
+// Malformed inputs: one test per rule, mostly as edits of one reference text.
 
-std::string Hierarchy(std::string_view root_channels = "CHANNELS 6 Xposition Yposition Zposition "
-                                                       "Zrotation Xrotation Yrotation",
-                      std::string_view joint_channels = "CHANNELS 3 Zrotation Xrotation Yrotation") {
-  std::string s;
-  s += "HIERARCHY\n";     // 1
-  s += "ROOT Hips\n";     // 2
-  s += "{\n";             // 3
-  s += "  OFFSET 0 0 0\n";  // 4
-  s += "  ";
-  s += root_channels;     // 5
-  s += "\n  JOINT Spine\n";  // 6
-  s += "  {\n";           // 7
-  s += "    OFFSET 0 1 0\n";  // 8
-  s += "    ";
-  s += joint_channels;    // 9
-  s += "\n    End Site\n";  // 10
-  s += "    {\n";         // 11
-  s += "      OFFSET 0 1 0\n";  // 12
-  s += "    }\n";         // 13
-  s += "  }\n";           // 14
-  s += "}\n";             // 15
-  return s;
+constexpr std::string_view kRootChannels =
+    "CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation";
+constexpr std::string_view kSpineChannels = "CHANNELS 3 Zrotation Xrotation Yrotation";
+
+// Exactly 15 lines, 9 channels:
+//   1 HIERARCHY   2 ROOT Hips   3 {   4 OFFSET 0 0 0   5 <root_channels>   6 JOINT Spine   7 {
+//   8 OFFSET 0 1 0   9 <spine_channels>   10 End Site   11 {   12 OFFSET 0 1 0   13 }   14 }
+//   15 }
+std::string Hierarchy(std::string_view root_channels = kRootChannels,
+                      std::string_view spine_channels = kSpineChannels) {
+  return "HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0 0\n  " + std::string(root_channels) +
+         "\n  JOINT Spine\n  {\n    OFFSET 0 1 0\n    " + std::string(spine_channels) +
+         "\n    End Site\n    {\n      OFFSET 0 1 0\n    }\n  }\n}\n";
 }
 
 // Lines 16.. : MOTION, Frames, Frame Time, then `data` from line 19.
@@ -512,9 +511,7 @@ TEST(BvhReaderErrors, TruncatedHierarchy) {
   ExpectError(Parse("HIERARCHY\nROOT\n"), 2, "expected a joint name after ROOT");
 }
 
-TEST(BvhReaderErrors, MissingMotion) {
-  ExpectError(Parse(Hierarchy()), 15, "expected MOTION");
-}
+TEST(BvhReaderErrors, MissingMotion) { ExpectError(Parse(Hierarchy()), 15, "expected MOTION"); }
 
 TEST(BvhReaderErrors, TruncatedFrame) {
   ExpectError(Parse(Hierarchy() + Motion("2", "0.5", "1 2 3 4 5 6 7 8 9\n1 2 3 4 5\n")), 20,
@@ -524,7 +521,8 @@ TEST(BvhReaderErrors, TruncatedFrame) {
 
 TEST(BvhReaderErrors, NotANumber) {
   ExpectError(Parse(Hierarchy() + Motion("2", "0.5", "1 2 3 4 5 6 7 8 9\n1 2 3 4 abc 6 7 8 9\n")),
-              20, "expected a number for channel 5 of frame 2 (Xrotation of joint 'Hips'), got 'abc'");
+              20,
+              "expected a number for channel 5 of frame 2 (Xrotation of joint 'Hips'), got 'abc'");
   ExpectError(Parse(Hierarchy() + Motion("2", "0.5", "1 2 3 4 5 6 7 8 9\n1 2 3 4 5 6 7 8 1,5\n")),
               20, "channel 9 of frame 2 (Yrotation of joint 'Spine'), got '1,5'");
 }
@@ -532,9 +530,10 @@ TEST(BvhReaderErrors, NotANumber) {
 TEST(BvhReaderErrors, NanAndInfinity) {
   for (const char* bad : {"nan", "NaN", "-nan", "inf", "-inf", "Infinity", "1.#QNAN"}) {
     SCOPED_TRACE(bad);
-    ExpectError(Parse(Hierarchy() + Motion("2", "0.5", std::string("1 2 3 ") + bad +
-                                                           " 5 6 7 8 9\n1 2 3 4 5 6 7 8 9\n")),
-                19, "NaN and infinity are not allowed");
+    ExpectError(
+        Parse(Hierarchy() +
+              Motion("2", "0.5", std::string("1 2 3 ") + bad + " 5 6 7 8 9\n1 2 3 4 5 6 7 8 9\n")),
+        19, "NaN and infinity are not allowed");
   }
   ExpectError(Parse(Hierarchy() + Motion("1", "0.5", "1 2 3 4 5 6 7 8 1e999\n")), 19,
               "channel 9 of frame 1");
@@ -544,8 +543,9 @@ TEST(BvhReaderErrors, NanAndInfinity) {
 }
 
 TEST(BvhReaderErrors, MoreNumbersThanFrames) {
-  ExpectError(Parse(Hierarchy() + Motion("1", "0.5", kTwoFrames)), 20,
-              "Frames: 1 disagrees with the data: 9 more numbers follow the last frame (1 more frames)");
+  ExpectError(
+      Parse(Hierarchy() + Motion("1", "0.5", kTwoFrames)), 20,
+      "Frames: 1 disagrees with the data: 9 more numbers follow the last frame (1 more frames)");
   ExpectError(Parse(Hierarchy() + Motion("2", "0.5", std::string(kTwoFrames) + "\n\n7\n")), 23,
               "Frames: 2 disagrees with the data: 1 more numbers");
 }
@@ -560,22 +560,21 @@ TEST(BvhReaderErrors, UnbalancedBraces) {
               "unbalanced braces: '}' without a matching '{'");
   std::string missing = Hierarchy();
   missing.resize(missing.size() - 2);  // drop line 15 "}"
-  ExpectError(Parse(missing + Motion("2", "0.5", kTwoFrames)), 15,
-              "unbalanced braces: expected '}' to close joint 'Hips' (opened on line 2) before MOTION");
+  ExpectError(
+      Parse(missing + Motion("2", "0.5", kTwoFrames)), 15,
+      "unbalanced braces: expected '}' to close joint 'Hips' (opened on line 2) before MOTION");
   ExpectError(Parse("HIERARCHY\nROOT Hips\n{\nOFFSET 0 0 0\n{\n}\n}\n"), 5,
               "expected OFFSET, CHANNELS, JOINT, End Site or '}' in joint 'Hips', got '{'");
 }
 
 TEST(BvhReaderErrors, ChannelsCountLargerThanNames) {
-  ExpectError(Parse(Hierarchy("CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation",
-                              "CHANNELS 4 Zrotation Xrotation Yrotation") +
+  ExpectError(Parse(Hierarchy(kRootChannels, "CHANNELS 4 Zrotation Xrotation Yrotation") +
                     Motion("2", "0.5", kTwoFrames)),
               10, "CHANNELS 4 of joint 'Spine' lists only 3 channel names");
 }
 
 TEST(BvhReaderErrors, ChannelsCountSmallerThanNames) {
-  ExpectError(Parse(Hierarchy("CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation",
-                              "CHANNELS 2 Zrotation Xrotation Yrotation") +
+  ExpectError(Parse(Hierarchy(kRootChannels, "CHANNELS 2 Zrotation Xrotation Yrotation") +
                     Motion("2", "0.5", kTwoFrames)),
               9, "more names than its CHANNELS count 2");
 }
@@ -592,9 +591,9 @@ TEST(BvhReaderErrors, MoreThanSixChannels) {
 }
 
 TEST(BvhReaderErrors, UnknownOrDuplicateChannel) {
-  ExpectError(Parse(Hierarchy("CHANNELS 3 Xposition Wrotation Zposition") +
-                    Motion("2", "0.5", kTwoFrames)),
-              5, "unknown channel name 'Wrotation' in CHANNELS of joint 'Hips'");
+  ExpectError(
+      Parse(Hierarchy("CHANNELS 3 Xposition Wrotation Zposition") + Motion("2", "0.5", kTwoFrames)),
+      5, "unknown channel name 'Wrotation' in CHANNELS of joint 'Hips'");
   ExpectError(Parse(Hierarchy("CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation "
                               "Xrotation") +
                     Motion("2", "0.5", kTwoFrames)),
@@ -609,7 +608,8 @@ TEST(BvhReaderErrors, ZeroJoints) {
 }
 
 TEST(BvhReaderErrors, NegativeOrNonIntegerFrames) {
-  ExpectError(Parse(Hierarchy() + Motion("-1", "0.5", "")), 17, "Frames must not be negative, got -1");
+  ExpectError(Parse(Hierarchy() + Motion("-1", "0.5", "")), 17,
+              "Frames must not be negative, got -1");
   ExpectError(Parse(Hierarchy() + Motion("2.5", "0.5", kTwoFrames)), 17,
               "expected a whole number after 'Frames:', got '2.5'");
   ExpectError(Parse(Hierarchy() + Motion("", "0.5", kTwoFrames)), 18,
@@ -641,6 +641,16 @@ TEST(BvhReaderErrors, LyingFramesHeaderIsTruncationNotAHugeAllocation) {
               "truncated frame 3 of 9223372036854775807");
   ExpectError(Parse(Hierarchy() + Motion("99999999999999999999", "0.5", kTwoFrames)), 17,
               "expected a whole number after 'Frames:'");
+}
+
+TEST(BvhReaderErrors, TooManyRotationsIsRejectedBeforeAllocating) {
+  // 20000 channel-less joints x 20000 one-value frames = 4e8 quaternions > the 2^28 limit.
+  std::string text = "HIERARCHY\nROOT R\n{\nOFFSET 0 0 0\nCHANNELS 1 Xrotation\n";
+  for (int i = 0; i < 19999; ++i) text += "JOINT j { OFFSET 0 0 0 }\n";
+  text += "}\nMOTION\nFrames: 20000\nFrame Time: 0.1\n";
+  const int frame_time_line = 5 + 19999 + 4;  // "}", MOTION, Frames:, Frame Time:
+  for (int f = 0; f < 20000; ++f) text += "1\n";
+  ExpectError(Parse(text), frame_time_line, "clip too large", ErrorCode::kUnsupported);
 }
 
 TEST(BvhReaderErrors, FramesWithoutChannels) {
@@ -684,7 +694,8 @@ TEST(BvhReaderErrors, DuplicateOffsetOrChannels) {
 TEST(BvhReaderErrors, DeepNestingDoesNotOverflowTheStack) {
   // 100000 nested joints: an explicit stack, no recursion. Missing closing braces -> error.
   std::string text = "HIERARCHY\n";
-  for (int i = 0; i < 100000; ++i) text += (i == 0 ? "ROOT j{ OFFSET 0 0 0 " : "JOINT j{ OFFSET 0 0 0 ");
+  for (int i = 0; i < 100000; ++i)
+    text += (i == 0 ? "ROOT j{ OFFSET 0 0 0 " : "JOINT j{ OFFSET 0 0 0 ");
   ExpectError(Parse(text), 2, "truncated hierarchy");
 }
 
@@ -732,7 +743,8 @@ void ExpectSaneClip(const Clip& clip, const std::string& name) {
 TEST(BvhRealData, CmuFiles) {
   MOTIF_REQUIRE_SHARED_DATA();
   const std::array<std::pair<const char*, std::size_t>, 3> files = {
-      {{"cmu-bvh/131/131_01.bvh", 994}, {"cmu-bvh/131/131_02.bvh", 1247},
+      {{"cmu-bvh/131/131_01.bvh", 994},
+       {"cmu-bvh/131/131_02.bvh", 1247},
        {"cmu-bvh/131/131_03.bvh", 1102}}};
   for (const auto& [rel, frames] : files) {
     SCOPED_TRACE(rel);
@@ -803,9 +815,8 @@ TEST(BvhRealData, BandaiNamcoAllFilesMatchLabels) {
     if (line.empty() || line == "\r") continue;
     const std::vector<std::string> cells = SplitCsv(line);
     ASSERT_EQ(cells.size(), header.size()) << line;
-    const std::string name = std::filesystem::path(cells[static_cast<std::size_t>(file_col)])
-                                 .filename()
-                                 .string();
+    const std::string name =
+        std::filesystem::path(cells[static_cast<std::size_t>(file_col)]).filename().string();
     const auto frames = ParseInt(cells[static_cast<std::size_t>(frames_col)]);
     const auto fps = ParseDouble(cells[static_cast<std::size_t>(fps_col)]);
     const auto joints = ParseInt(cells[static_cast<std::size_t>(joints_col)]);

@@ -21,7 +21,7 @@ void AddDetectorOptions(CLI::App* cmd, DetectorOptions* o) {
       ->check(CLI::Range(0.001, 60.0));
   cmd->add_option("--branching", o->branching, "Branching factor B (default 3: tempo 0.5x..2x)")
       ->check(CLI::Range(1, 16));
-  cmd->add_option("--epsilon", o->epsilon, "Match radius under D: auto (mu - 2 sigma) or a value");
+  cmd->add_option("--epsilon", o->epsilon, "Match radius under D: auto (2.28% quantile of pair distances), paper (mu - 2 sigma) or a value");
   cmd->add_option("--k", o->k, "Matches per frame from the index (default 32)")->check(CLI::Range(1, 4096));
   cmd->add_option("--exclusion", o->exclusion_s, "Exclusion zone E, seconds (default = lambda)")
       ->check(CLI::Range(0.0, 600.0));
@@ -50,11 +50,13 @@ Result<DetectorConfig> MakeDetectorConfig(const DetectorOptions& o, double fps) 
   c.features.remove_heading = !o.no_heading;
   c.seed = o.seed;
   c.max_groups = o.max_groups;
-  if (o.epsilon != "auto") {
+  if (o.epsilon == "paper") {
+    c.epsilon_rule = EpsilonRule::kPaper;
+  } else if (o.epsilon != "auto") {
     char* end = nullptr;
     const double v = std::strtod(o.epsilon.c_str(), &end);
     if (o.epsilon.empty() || end != o.epsilon.c_str() + o.epsilon.size() || !std::isfinite(v) || v <= 0) {
-      return InvalidArgument("--epsilon: expected 'auto' or a positive number, got '" + o.epsilon + "'");
+      return InvalidArgument("--epsilon: expected 'auto', 'paper' or a positive number, got '" + o.epsilon + "'");
     }
     c.epsilon = v;
   }
@@ -201,7 +203,7 @@ int RunMine(const MineOptions& opts) {
     j["params"] = {{"lambda_s", c.min_length_s},
                    {"branching", c.branching},
                    {"epsilon", r.epsilon},
-                   {"epsilon_mode", opts.detector.epsilon == "auto" ? "auto" : "given"},
+                   {"epsilon_mode", opts.detector.epsilon == "auto" || opts.detector.epsilon == "paper" ? opts.detector.epsilon : "given"},
                    {"epsilon_mean", r.stats.epsilon_mean},
                    {"epsilon_stddev", r.stats.epsilon_stddev},
                    {"k", c.k},
@@ -248,7 +250,7 @@ int RunMine(const MineOptions& opts) {
     std::printf("motif mine: %zu input%s, %lld frames (%.1f s at %g fps), epsilon %.3f (%s), %.2f s\n",
                 clips.size(), clips.size() == 1 ? "" : "s", static_cast<long long>(r.frames),
                 static_cast<double>(r.frames) / r.fps, r.fps, r.epsilon,
-                opts.detector.epsilon == "auto" ? "auto" : "given", total_s);
+                opts.detector.epsilon == "auto" || opts.detector.epsilon == "paper" ? opts.detector.epsilon.c_str() : "given", total_s);
     std::printf("%zu group%s, %lld onsets, %lld instances\n", r.groups.size(),
                 r.groups.size() == 1 ? "" : "s", static_cast<long long>(r.stats.onsets),
                 static_cast<long long>(r.stats.instances));

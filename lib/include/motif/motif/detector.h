@@ -32,11 +32,14 @@ struct DetectorConfig {
   int branching = 3;             // B: tempo tolerance, 0.5x ... 2x at B = 3
   double exclusion_s = -1;       // E: a frame never matches the last E seconds; < 0 = lambda
   int k = 32;                    // K: matches per frame taken from the index
-  double epsilon = 0;            // match radius under D; 0 = automatic (mu - 2 sigma)
+  double epsilon = 0;            // match radius under D; 0 = automatic (see epsilon_rule)
+  EpsilonRule epsilon_rule = EpsilonRule::kQuantile;  // automatic rule
   double warmup_s = 10;          // automatic epsilon: estimated on the first seconds
   int epsilon_pairs = 20000;     // pairs sampled for the estimate
   std::uint64_t seed = 1;        // for every random choice (reproducible runs)
   bool continuation_probes = true;  // false = the paper's columns only (no direct probes)
+  double continue_factor = 1.5;  // a live path continues within continue_factor * eps (hysteresis:
+                                 // seeds need eps, so one noisy frame does not break a path)
   bool drop_static = true;       // drop occurrences that hold one pose (no motion)
   double window_s = 0;           // keep the last window_s seconds; 0 = unbounded (offline)
   double recluster_every_s = 0;  // periodic re-clustering in stream seconds; 0 = on demand

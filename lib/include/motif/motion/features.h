@@ -94,17 +94,25 @@ float PoseDistance(const float* a, const float* b, std::span<const float> weight
 float PoseDistanceBounded(const float* a, const float* b, std::span<const float> weights_sq,
                           float limit);
 
-// eps = mu - 2 sigma over a seeded random sample of pair distances (the paper's rule). When that
-// is not positive (very repetitive or tiny samples), eps = mu / 4.
+// How eps is chosen from a seeded random sample of pair distances.
+enum class EpsilonRule {
+  kPaper,     // mu - 2 sigma (the paper); breaks down (<= 0) on skewed single-clip samples
+  kQuantile,  // the 2.28% quantile: equal to mu - 2 sigma for a normal sample, robust to skew
+};
 struct EpsilonEstimate {
   double mean = 0;
   double stddev = 0;
-  double epsilon = 0;
+  double paper = 0;     // mu - 2 sigma
+  double quantile = 0;  // 2.28% quantile
+  double epsilon = 0;   // the chosen rule's value (mean / 4 if that is not positive)
   int pairs = 0;
 };
-// `features` holds `frames` consecutive feature vectors of `dims` floats.
+// `features` holds consecutive feature vectors of `dims` floats. Only pairs at least `min_gap`
+// frames apart are sampled (the matcher never compares closer frames: the exclusion zone), so
+// the estimate describes the distances the matcher actually sees.
 EpsilonEstimate EstimateEpsilon(std::span<const float> features, int dims,
                                 std::span<const float> weights_sq, int sample_pairs,
-                                std::uint64_t seed);
+                                std::uint64_t seed, EpsilonRule rule = EpsilonRule::kQuantile,
+                                int min_gap = 1);
 
 }  // namespace motif

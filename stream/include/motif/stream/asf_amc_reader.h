@@ -27,7 +27,7 @@ struct AsfSkeleton {
   // scaling); zero for the root and its children. Every leaf bone also gets an end site at
   // its own direction * length, so that hand, foot and head tips are available.
   Skeleton skeleton;
-  std::vector<std::vector<int>> dofs;  // per segment: 0..2 = TX TY TZ, 3..5 = RX RY RZ, 6 = L
+  std::vector<std::vector<int>> dofs;    // per segment: 0..2 = TX TY TZ, 3..5 = RX RY RZ, 6 = L
   std::vector<Eigen::Quaterniond> axis;  // per segment: C
   bool degrees = true;        // :units angle (the AMC header :DEGREES/:RADIANS overrides it)
   double length_scale = 1.0;  // :units length
@@ -75,7 +75,7 @@ Result<AsfSkeleton> ParseAsf(std::string_view text, const std::string& file_name
 //    a translation the root's `order` lacks comes from `:root position`. Bone tx/ty/tz/l
 //    values are validated and dropped.
 //  * Every malformed input gives an Error (kParse) with the 1-based line; never partial data.
-//    More than 2^28 rotations is kUnsupported.
+//    Values must fit a float. More than 2^28 rotations is kUnsupported.
 Result<Clip> ParseAmc(const AsfSkeleton& asf, std::string_view text, const std::string& file_name,
                       double fps);
 
