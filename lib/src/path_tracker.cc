@@ -99,7 +99,10 @@ void PathTracker::Step(FrameId t, std::span<const FrameId> column, std::vector<P
   // Trees that passed nothing have ended; valid ones are reported with their longest path.
   for (std::size_t i = 0; i < live_.size(); ++i) {
     if (tree_map_[i] < 0 && live_[i].valid) {
-      events->push_back({PathEvent::Kind::kEnded, live_[i]});
+      PathTree tr = live_[i];
+      tr.t = tr.valid_t;
+      tr.j = tr.valid_j;
+      events->push_back({PathEvent::Kind::kEnded, tr});
     }
   }
   // Untaken nodes of C_t start new trees, in ascending frame order.
@@ -111,14 +114,18 @@ void PathTracker::Step(FrameId t, std::span<const FrameId> column, std::vector<P
   std::sort(untaken_.begin(), untaken_.end());
   for (FrameId j : untaken_) {
     const int nt = static_cast<int>(next_live_.size());
-    next_live_.push_back(PathTree{next_tree_id_++, t, j, t, j, 1, false});
+    next_live_.push_back(PathTree{next_tree_id_++, t, j, t, j, 1, false, 0, 0});
     cur_.push_back({j, nt});
   }
   // Validity: both spans reach lambda.
   for (PathTree& tr : next_live_) {
-    if (!tr.valid && tr.t - tr.t0 >= config_.min_length && tr.j - tr.j0 >= config_.min_length) {
-      tr.valid = true;
-      events->push_back({PathEvent::Kind::kValid, tr});
+    if (tr.t - tr.t0 >= config_.min_length && tr.j - tr.j0 >= config_.min_length) {
+      tr.valid_t = tr.t;
+      tr.valid_j = tr.j;
+      if (!tr.valid) {
+        tr.valid = true;
+        events->push_back({PathEvent::Kind::kValid, tr});
+      }
     }
   }
   // Clear the table in O(K).
@@ -129,8 +136,11 @@ void PathTracker::Step(FrameId t, std::span<const FrameId> column, std::vector<P
 }
 
 void PathTracker::EndAll(std::vector<PathEvent>* events) {
-  for (const PathTree& tr : live_) {
-    if (tr.valid) events->push_back({PathEvent::Kind::kEnded, tr});
+  for (PathTree tr : live_) {
+    if (!tr.valid) continue;
+    tr.t = tr.valid_t;
+    tr.j = tr.valid_j;
+    events->push_back({PathEvent::Kind::kEnded, tr});
   }
   live_.clear();
   prev_.clear();

@@ -373,6 +373,9 @@ std::optional<Error> AsfParser::ParseBones() {
                        "bone block is not closed: expected 'end' before the end of file");
     }
     if (bone.name.empty()) return s_.FailAt(bone.line, "bone block without a 'name'");
+    if ((bone.direction * bone.length).cwiseAbs().maxCoeff() > std::numeric_limits<float>::max()) {
+      return s_.FailAt(bone.line, "bone " + Quote(bone.name) + " is too long to store as float");
+    }
     const std::string lower = ToLower(bone.name);
     if (lower == "root") {
       return s_.FailAt(bone.line, "a bone may not be named 'root' (the name of the :root segment)");
@@ -450,7 +453,7 @@ Result<AsfSkeleton> AsfParser::Parse() {
     } else if (IEquals(key, ":units")) {
       err = ParseUnits();
     } else if (IEquals(key, ":documentation")) {
-      SkipFreeText();
+      out_.documentation = SkipFreeText();
     } else if (IEquals(key, ":root")) {
       if (have_root_) return s_.Fail("second ':root' section");
       have_root_ = true;

@@ -189,6 +189,8 @@ TEST(AsfParse, SkeletonLayout) {
   EXPECT_DOUBLE_EQ(asf->length_scale, 0.45);
   EXPECT_EQ(asf->name, "test skeleton");
   EXPECT_EQ(asf->version, "1.10");
+  EXPECT_EQ(asf->documentation,
+            "Free text with a :colon inside,  parens , and the words begin end root\nsecond line");
   EXPECT_LT((asf->axis[2].toRotationMatrix() - ThighC()).cwiseAbs().maxCoeff(), 1e-12);
   EXPECT_LT((asf->axis[4].toRotationMatrix() - ArmC()).cwiseAbs().maxCoeff(), 1e-12);
 }
@@ -482,6 +484,10 @@ TEST(AsfErrors, BadValues) {
   EXPECT_ASF_ERROR(":root\n axis XQZ\n", 2, "expected an axis order");
   EXPECT_ASF_ERROR(std::string(kRoot) + ":bonedata\n begin\n name a\n direction 1 nan 0\n end\n", 7,
                    "got 'nan'");
+  EXPECT_ASF_ERROR(std::string(kRoot) +
+                       ":bonedata\n begin\n name a\n length 1e300\n"
+                       " direction 1e10 0 0\n end\n",
+                   5, "too long");
   EXPECT_ASF_ERROR(std::string(kRoot) + ":bonedata\n begin\n name a\n axis 0 0 0 dof rx\n end\n", 7,
                    "expected an axis order such as XYZ");
   EXPECT_ASF_ERROR(

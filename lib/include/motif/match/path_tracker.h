@@ -28,12 +28,15 @@ struct PathTree {
   FrameId t = 0, j = 0;    // end of the longest path so far
   int nodes = 0;           // live nodes in the current column
   bool valid = false;      // t - t0 >= lambda and j - j0 >= lambda reached at some step
+  FrameId valid_t = 0, valid_j = 0;  // end of the longest valid path so far
 };
 
 struct PathEvent {
   enum class Kind { kValid, kEnded };
   Kind kind = Kind::kValid;
-  PathTree tree;  // kValid: state in the frame it became valid; kEnded: the final longest path
+  // kValid: the state in the frame the tree became valid. kEnded: the tree's longest valid path,
+  // (t0, j0) to (t, j): a branch with a longer matched span may have died before the last one.
+  PathTree tree;
 };
 
 // Tree growing over the matching trellis ("Mining Motifs from Human Motion", step 2), online:
