@@ -182,9 +182,16 @@ struct Detector::State {
   void Announce(Announced* a, const PathTree& tr, FrameId t, double time,
                 std::vector<MotifEvent>* events) {
     a->static_pending = false;
+    // A tree whose earlier segment lies inside a move that is already announced (e.g. the same
+    // periodic motion matched two cycles back) reports no onset of its own: same move, same group.
+    const FrameId len = tr.j + 1 - tr.j0;
     for (const auto& other : announced) {
-      if (&other != a && other.primary && !other.static_pending) {
-        // The move now playing is already announced by an older tree: same group, no event.
+      if (&other == a || !other.primary || other.static_pending) continue;
+      const PathTree* o = FindLive(other.tree);
+      if (o == nullptr) continue;
+      const FrameId ov_top = std::max<FrameId>(0, std::min(tr.j + 1, o->t + 1) - std::max(tr.j0, o->t0));
+      const FrameId ov_match = std::max<FrameId>(0, std::min(tr.j + 1, o->j + 1) - std::max(tr.j0, o->j0));
+      if (2 * std::max(ov_top, ov_match) >= len) {
         a->group = other.group;
         return;
       }
@@ -342,6 +349,26 @@ struct Detector::State {
     path_events.clear();
   }
 
+  // The best continuation of a path at matched frame i among i .. i+B-1 within the continuation
+  // radius, or -1. Keep pace first (d = 1), then pause (0), then run ahead: on equal distances
+  // the path assumes the same tempo, so a held pose still advances through its earlier copy.
+  FrameId Probe(const float* x, FrameId i, FrameId newest) {
+    FrameId best = -1;
+    float best_d = continue_radius;
+    for (int step = 0; step < config.branching; ++step) {
+      const int d = step == 0 ? std::min(1, config.branching - 1) : (step == 1 ? 0 : step);
+      const FrameId j = i + d;
+      if (j > newest || !store.Contains(j)) continue;
+      ++stats.probes;
+      const float dist = PoseDistanceBounded(x, store.Get(j), encoder.weights_squared(), best_d);
+      if (dist < best_d || (best < 0 && dist <= best_d)) {
+        best_d = dist;
+        best = j;
+      }
+    }
+    return best;
+  }
+
   void Process(FrameId t, double time, std::vector<MotifEvent>* events) {
     // The index holds frames older than the exclusion zone only.
     while (next_insert <= t - exclusion) {
@@ -362,30 +389,30 @@ struct Detector::State {
     column.clear();
     const FrameId newest = t - exclusion;
     if (config.continuation_probes) {
-      // Each live node i probes i .. i+B-1 directly: established paths never depend on the index.
+      // Each tree's frontier nodes (largest matched frame first, at most B per tree) probe
+      // i .. i+B-1 directly: established paths never depend on the index, and a tree cannot
+      // widen without bound over a slow or held segment.
+      const auto nodes = tracker.nodes();
       int added = 0;
-      for (const PathTracker::Node& node : tracker.nodes()) {
-        if (added >= config.k) break;
-        FrameId best = -1;
-        float best_d = continue_radius;
-        for (int d = 0; d < config.branching; ++d) {
-          const FrameId j = node.j + d;
-          if (j > newest) break;
-          if (!store.Contains(j)) continue;
-          ++stats.probes;
-          const float dist = PoseDistanceBounded(x, store.Get(j), encoder.weights_squared(), best_d);
-          if (dist <= best_d) {
-            best_d = dist;
-            best = j;
+      std::size_t end = nodes.size();
+      while (end > 0 && added < config.k) {
+        std::size_t begin = end - 1;
+        while (begin > 0 && nodes[begin - 1].tree == nodes[end - 1].tree) --begin;
+        int per_tree = 0;
+        for (std::size_t n = end; n > begin && per_tree < config.branching && added < config.k; --n) {
+          const FrameId best = Probe(x, nodes[n - 1].j, newest);
+          if (best >= 0) {
+            column.push_back(best);
+            ++added;
+            ++per_tree;
           }
         }
-        if (best >= 0) {
-          column.push_back(best);
-          ++added;
-        }
+        end = begin;
       }
     }
-    const int n = index->Query(x, epsilon, neighbors, &stats.index);
+    // Seeds: one per distinct earlier occurrence in probe mode; the paper's K nearest otherwise.
+    const int n = index->Query(x, epsilon, config.continuation_probes ? config.branching : 0,
+                               neighbors, &stats.index);
     for (int i = 0; i < n; ++i) column.push_back(neighbors[static_cast<std::size_t>(i)].id);
     stats.column_nodes += static_cast<std::int64_t>(column.size());
     tracker.Step(t, column, &path_events);

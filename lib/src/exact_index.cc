@@ -55,9 +55,12 @@ void ExactIndex::EvictBefore(FrameId id) {
   while (begin_ < end_ && ids_[static_cast<std::size_t>(begin_ % capacity_)] < id) ++begin_;
 }
 
-int ExactIndex::Query(const float* feature, float radius, std::span<Neighbor> out,
+int ExactIndex::Query(const float* feature, float radius, int run_gap, std::span<Neighbor> out,
                       QueryStats* stats) {
   found_.clear();
+  // Hits arrive in id order, so runs are cut on the fly: the nearest of each run is kept.
+  Neighbor run_best{-1, 0};
+  FrameId run_last = -1;
   const int joints = dims_ / 4;
   // Scan contiguous runs of the ring in blocks; per block accumulate D joint by joint over all
   // slots (vectorised), then collect the hits.
@@ -77,12 +80,23 @@ int ExactIndex::Query(const float* feature, float radius, std::span<Neighbor> ou
       d += (two_w2 - 2.0f * (q[0] * c0 + q[1] * c1 + q[2] * c2 + q[3] * c3).abs()).max(0.0f).sqrt();
     }
     for (std::int64_t i = 0; i < run; ++i) {
-      if (dist_[static_cast<std::size_t>(i)] <= radius) {
-        found_.push_back({ids_[static_cast<std::size_t>(phys + i)], dist_[static_cast<std::size_t>(i)]});
+      const float dist = dist_[static_cast<std::size_t>(i)];
+      if (dist > radius) continue;
+      const FrameId id = ids_[static_cast<std::size_t>(phys + i)];
+      if (run_gap <= 0) {
+        found_.push_back({id, dist});
+        continue;
       }
+      if (run_best.id >= 0 && id - run_last > run_gap) {
+        found_.push_back(run_best);
+        run_best.id = -1;
+      }
+      if (run_best.id < 0 || dist < run_best.distance) run_best = {id, dist};
+      run_last = id;
     }
     s += run;
   }
+  if (run_best.id >= 0) found_.push_back(run_best);
   const std::size_t k = std::min(out.size(), found_.size());
   auto by_distance = [](const Neighbor& a, const Neighbor& b) {
     return a.distance < b.distance || (a.distance == b.distance && a.id < b.id);

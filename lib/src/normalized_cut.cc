@@ -26,7 +26,7 @@ using RowSparse = Eigen::SparseMatrix<double, Eigen::RowMajor>;
 
 // Components up to this size get a full dense solve: cheap there, and exact for repeated
 // eigenvalues, which a single-vector Lanczos run can miss.
-constexpr Index kDenseLimit = 1500;
+constexpr Index kDenseLimit = 400;
 constexpr int kMaxLloydIterations = 300;
 
 bool NearlySymmetric(double a, double b) { return std::abs(a - b) <= 1e-9 * std::max(a, b); }
@@ -126,6 +126,23 @@ Spectrum SolveDense(const Sparse& g, const std::vector<int>& items, const std::v
   return {solver.eigenvalues().head(wanted), solver.eigenvectors().leftCols(wanted)};
 }
 
+// Reads the Ritz pairs of the final Lanczos factorization, converged or not: on a spectrum that
+// is clustered without a gap (a long chain of items), the iteration budget runs out and the
+// approximations are still the best embedding available.
+class LanczosSolver : public Spectra::SymEigsSolver<ShiftedAffinityOp> {
+ public:
+  using Spectra::SymEigsSolver<ShiftedAffinityOp>::SymEigsSolver;
+
+  // The `count` largest Ritz pairs, descending.
+  Spectrum TopRitzPairs(Eigen::Index count) const {
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> h(m_fac.matrix_H());
+    Spectrum out;
+    out.values = h.eigenvalues().tail(count).reverse();
+    out.vectors = m_fac.matrix_V() * h.eigenvectors().rightCols(count).rowwise().reverse();
+    return out;
+  }
+};
+
 Spectrum SolveLanczos(const Sparse& g, const std::vector<int>& items,
                       const std::vector<int>& local, const Eigen::VectorXd& inv_sqrt_degree,
                       Index wanted) {
@@ -143,29 +160,16 @@ Spectrum SolveLanczos(const Sparse& g, const std::vector<int>& items,
   ShiftedAffinityOp op(affinity);
 
   const Index nev = std::min(wanted, s - 1);
-  // ncv >= 2 nev as Spectra advises, with slack for the clustered top of block-structured
-  // graphs; widened if that does not converge.
-  Index ncv = std::min(s, std::max(2 * nev + 1, nev + 24));
-  Spectrum out;
-  for (int attempt = 0; attempt < 3; ++attempt) {
-    Spectra::SymEigsSolver<ShiftedAffinityOp> solver(op, nev, ncv);
-    solver.init();  // fixed-seed start vector: deterministic
-    solver.compute(Spectra::SortRule::LargestAlge, 1000, 1e-9, Spectra::SortRule::LargestAlge);
-    // On final failure keep the converged pairs: fewer eigenvalues, but all of them genuine.
-    if (solver.info() == Spectra::CompInfo::Successful || attempt == 2 || ncv == s) {
-      out.values = 2.0 - solver.eigenvalues().array();
-      out.vectors = solver.eigenvectors();
-      if (out.values.size() > 0) break;
-    }
-    ncv = std::min(s, 2 * ncv);
-  }
-  if (out.values.size() == 0) {
-    // Never seen; the constant-degree vector is exact for eigenvalue 0 at least.
-    out.values = Eigen::VectorXd::Zero(1);
-    out.vectors.resize(s, 1);
-    for (Index a = 0; a < s; ++a) out.vectors(a, 0) = 1.0 / inv_sqrt_degree[items[static_cast<std::size_t>(a)]];
-    out.vectors.normalize();
-  }
+  // ncv >= 2 nev as Spectra advises, with slack for the clustered top of block-structured graphs.
+  const Index ncv = std::min(s, std::max(2 * nev + 1, nev + 24));
+  // Block-structured graphs converge in ~50 restarts; the budget (~ constant work across sizes)
+  // only bites on gapless spectra, where approximate pairs are good enough.
+  const Index max_restarts = std::clamp<Index>(2'000'000 / s, 100, 1000);
+  LanczosSolver solver(op, nev, ncv);
+  solver.init();  // fixed-seed start vector: deterministic
+  solver.compute(Spectra::SortRule::LargestAlge, max_restarts, 1e-9, Spectra::SortRule::LargestAlge);
+  Spectrum out = solver.TopRitzPairs(nev);
+  out.values = 2.0 - out.values.array();  // undo the shift: Laplacian eigenvalues, ascending
   return out;
 }
 

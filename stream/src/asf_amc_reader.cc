@@ -117,7 +117,7 @@ struct AsfBone {
 class AsfParser {
  public:
   AsfParser(std::string_view text, const std::string& file_name)
-      : clean_(CleanAsf(text)), s_(clean_, file_name) {}
+      : text_(text), clean_(CleanAsf(text)), s_(clean_, file_name) {}
 
   Result<AsfSkeleton> Parse();
 
@@ -130,6 +130,9 @@ class AsfParser {
   std::optional<Error> ReadDofList(std::vector<int>* dofs, bool root, std::string_view owner);
   // Skips the free text up to the next line that starts with ':'; returns it.
   std::string SkipFreeText();
+  // The caller's text for a range of clean_: free text keeps its ',', '(' and ')'; a comment
+  // is cut off.
+  std::string Original(std::string_view clean_range) const;
   bool AtSectionEnd();
   // An unknown key that starts a line is skipped with the rest of its line (other ASF dialects
   // add keys such as bodymass); one in the middle of a line is an error (e.g. a typo in a dof
@@ -139,7 +142,8 @@ class AsfParser {
   // Segment index for a name: 0 = root, 1.. = bones in :bonedata order; -1 if unknown.
   int Lookup(std::string_view name) const;
 
-  std::string clean_;
+  std::string_view text_;  // as given
+  std::string clean_;      // comments and Acclaim whitespace blanked, same length as text_
   TextScanner s_;
 
   AsfSkeleton out_;
@@ -217,20 +221,27 @@ std::optional<Error> AsfParser::ReadDofList(std::vector<int>* dofs, bool root,
   return std::nullopt;
 }
 
+std::string AsfParser::Original(std::string_view clean_range) const {
+  const auto offset = static_cast<std::size_t>(clean_range.data() - clean_.data());
+  std::string_view v = text_.substr(offset, clean_range.size());
+  v = v.substr(0, v.find('#'));
+  while (!v.empty() && (v.back() == ' ' || v.back() == '\t' || v.back() == '\r')) {
+    v.remove_suffix(1);
+  }
+  return std::string(v);
+}
+
 std::string AsfParser::SkipFreeText() {
-  std::string text(s_.RestOfLine());
+  std::string text = Original(s_.RestOfLine());
   while (true) {
     if (!s_.NextIsOnNewLine()) break;  // end of file
     const auto tok = s_.Peek();
     if (!tok || tok->front() == ':') break;
     s_.Next();
-    if (!text.empty()) text += '\n';
-    text.append(*tok);
     const std::string_view rest = s_.RestOfLine();
-    if (!rest.empty()) {
-      text += ' ';
-      text.append(rest);
-    }
+    const char* end = rest.empty() ? tok->data() + tok->size() : rest.data() + rest.size();
+    if (!text.empty()) text += '\n';
+    text += Original({tok->data(), static_cast<std::size_t>(end - tok->data())});
   }
   return text;
 }
@@ -447,9 +458,9 @@ Result<AsfSkeleton> AsfParser::Parse() {
     }
     std::optional<Error> err;
     if (IEquals(key, ":version")) {
-      out_.version = std::string(s_.RestOfLine());
+      out_.version = Original(s_.RestOfLine());
     } else if (IEquals(key, ":name")) {
-      out_.name = std::string(s_.RestOfLine());
+      out_.name = Original(s_.RestOfLine());
     } else if (IEquals(key, ":units")) {
       err = ParseUnits();
     } else if (IEquals(key, ":documentation")) {

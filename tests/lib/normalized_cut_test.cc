@@ -288,7 +288,7 @@ TEST(NormalizedCutSparseTest, LargeGraphRecoversBlocks) {
 }
 
 TEST(NormalizedCutSparseTest, LargeGraphWithGivenGroups) {
-  const SparsePlanted p = MakeSparsePlanted(7, 1600, 5, 10, 3);
+  const SparsePlanted p = MakeSparsePlanted(7, 900, 5, 10, 3);
   NcutOptions options;
   options.groups = 5;
   const NcutResult r = NormalizedCut(p.w, options);
@@ -320,17 +320,41 @@ std::vector<double> AddCirculant(int first, int n, const std::vector<int>& offse
 TEST(NormalizedCutSparseTest, LanczosMatchesClosedFormSpectrum) {
   // Two components above the dense limit, each with doubly repeated eigenvalues.
   std::vector<Eigen::Triplet<double>> triplets;
-  std::vector<double> expected = AddCirculant(0, 1530, {1, 7, 31, 151, 600}, &triplets);
-  const std::vector<double> second = AddCirculant(1530, 1550, {1, 7, 31, 151, 600}, &triplets);
+  std::vector<double> expected = AddCirculant(0, 450, {1, 5, 23, 97, 180}, &triplets);
+  const std::vector<double> second = AddCirculant(450, 500, {1, 5, 23, 97, 180}, &triplets);
   expected.insert(expected.end(), second.begin(), second.end());
   std::sort(expected.begin(), expected.end());
-  Eigen::SparseMatrix<double> w(3080, 3080);
+  Eigen::SparseMatrix<double> w(950, 950);
   w.setFromTriplets(triplets.begin(), triplets.end());
   const NcutResult r = NormalizedCut(w, {});
   ASSERT_EQ(r.eigenvalues.size(), 33u);
   for (std::size_t j = 0; j < 33; ++j) EXPECT_NEAR(r.eigenvalues[j], expected[j], 1e-7) << j;
   EXPECT_EQ(r.groups, 2);
-  for (int i = 0; i < 3080; ++i) EXPECT_EQ(r.labels[static_cast<std::size_t>(i)], i < 1530 ? 0 : 1);
+  for (int i = 0; i < 950; ++i) EXPECT_EQ(r.labels[static_cast<std::size_t>(i)], i < 450 ? 0 : 1);
+}
+
+TEST(NormalizedCutSparseTest, LanczosOnGaplessChain) {
+  // A path: normalised Laplacian eigenvalues 1 - cos(pi j / (n - 1)), clustered near 0 with no
+  // gap, the slowest case for Lanczos. Still within budget at this size, so exact.
+  const int n = 1000;
+  std::vector<Eigen::Triplet<double>> triplets;
+  for (int i = 0; i + 1 < n; ++i) {
+    triplets.emplace_back(i, i + 1, 1.0);
+    triplets.emplace_back(i + 1, i, 1.0);
+  }
+  Eigen::SparseMatrix<double> w(n, n);
+  w.setFromTriplets(triplets.begin(), triplets.end());
+  const NcutResult r = NormalizedCut(w, {});
+  ASSERT_EQ(r.eigenvalues.size(), 33u);
+  for (std::size_t j = 0; j < 33; ++j) {
+    EXPECT_NEAR(r.eigenvalues[j], 1 - std::cos(std::numbers::pi * static_cast<double>(j) / (n - 1)),
+                1e-8) << j;
+  }
+  // Growing gaps: the count lands on max_groups, and groups are contiguous runs of the chain.
+  EXPECT_EQ(r.groups, 32);
+  int runs = 1;
+  for (int i = 1; i < n; ++i) runs += r.labels[static_cast<std::size_t>(i)] != r.labels[static_cast<std::size_t>(i) - 1];
+  EXPECT_EQ(runs, 32);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -425,7 +449,7 @@ TEST(NormalizedCutTest, SameSeedSameResult) {
   EXPECT_EQ(a, b);
   EXPECT_EQ(a.groups, 5);
   ExpectCanonical(a);
-  const SparsePlanted big = MakeSparsePlanted(5, 1600, 4, 8, 2);
+  const SparsePlanted big = MakeSparsePlanted(5, 800, 4, 8, 2);
   EXPECT_EQ(NormalizedCut(big.w, {}), NormalizedCut(big.w, {}));
 }
 

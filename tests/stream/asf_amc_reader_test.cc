@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <filesystem>
@@ -190,7 +191,7 @@ TEST(AsfParse, SkeletonLayout) {
   EXPECT_EQ(asf->name, "test skeleton");
   EXPECT_EQ(asf->version, "1.10");
   EXPECT_EQ(asf->documentation,
-            "Free text with a :colon inside,  parens , and the words begin end root\nsecond line");
+            "Free text with a :colon inside, (parens), and the words begin end root\nsecond line");
   EXPECT_LT((asf->axis[2].toRotationMatrix() - ThighC()).cwiseAbs().maxCoeff(), 1e-12);
   EXPECT_LT((asf->axis[4].toRotationMatrix() - ArmC()).cwiseAbs().maxCoeff(), 1e-12);
 }
@@ -738,6 +739,46 @@ TEST(AsfAmcRealData, FirstFrameOf0501MatchesHandComputedRotation) {
       1e-5);
 }
 
+// Forward kinematics with the Clip conventions (global R = R_parent * local, joint position =
+// parent position + R_parent * offset, end site = joint + R_joint * offset) must give a standing
+// human: a wrong axis/dof convention or offset rule puts the feet or the head elsewhere.
+TEST(AsfAmcRealData, ForwardKinematicsLooksHuman) {
+  MOTIF_REQUIRE_SHARED_DATA();
+  for (const char* rel : {"cmu-amc/05/05_01.amc", "cmu-amc/60/60_01.amc"}) {
+    auto clip = ReadAsfAmc(motif::testing::SharedPath(rel), "", 0);
+    ASSERT_TRUE(clip.ok()) << clip.error().ToString();
+    const Skeleton& sk = clip->skeleton;
+    const auto joints = static_cast<std::size_t>(sk.joint_count());
+    std::vector<Eigen::Quaternionf> rot(joints);
+    std::vector<Eigen::Vector3f> pos(joints);
+    const auto pose = clip->Pose(0);
+    for (std::size_t j = 0; j < joints; ++j) {
+      const int p = sk.parents[j];
+      if (p < 0) {
+        rot[j] = pose[j];
+        pos[j] = clip->root_positions[0];
+      } else {
+        const auto pj = static_cast<std::size_t>(p);
+        rot[j] = rot[pj] * pose[j];
+        pos[j] = pos[pj] + rot[pj] * sk.offsets[j];
+      }
+    }
+    const double to_m = 1.0 / 0.45 * 0.0254;  // CMU FAQ
+    auto tip_height = [&](const std::string& name) {
+      for (std::size_t e = 0; e < sk.end_site_parents.size(); ++e) {
+        const auto j = static_cast<std::size_t>(sk.end_site_parents[e]);
+        if (sk.names[j] == name) return (pos[j] + rot[j] * sk.end_site_offsets[e]).y() * to_m;
+      }
+      ADD_FAILURE() << "no end site on " << name;
+      return 0.0;
+    };
+    EXPECT_NEAR(tip_height("ltoes"), 0.0, 0.12) << rel;
+    EXPECT_NEAR(tip_height("rtoes"), 0.0, 0.12) << rel;
+    EXPECT_GT(tip_height("head"), 1.4) << rel;
+    EXPECT_LT(tip_height("head"), 1.9) << rel;
+  }
+}
+
 TEST(AsfAmcRealData, PirouetteEquals0511) {
   MOTIF_REQUIRE_SHARED_DATA();
   auto a = ReadAsfAmc(motif::testing::SharedPath("cmu-amc/gsimchoni/pirouette.amc"), "", 0);
@@ -749,13 +790,15 @@ TEST(AsfAmcRealData, PirouetteEquals0511) {
   EXPECT_EQ(a->root_positions, b->root_positions);
   ASSERT_EQ(a->rotations.size(), b->rotations.size());
   // pirouette.asf writes "axis 180 30 90" where 05.asf has "-180 30 90" (rhumerus, rradius): the
-  // same frame C up to rounding, so compare as rotations with a float tolerance.
-  double worst = 0;
+  // same frame C up to rounding (measured: a few hundred coefficients differ by ~1e-16), so
+  // compare coefficients (same sign expected) with a tight tolerance instead of bitwise.
+  float worst = 0;
   for (std::size_t i = 0; i < a->rotations.size(); ++i) {
-    worst =
-        std::max(worst, 1.0 - std::fabs(static_cast<double>(a->rotations[i].dot(b->rotations[i]))));
+    const float* p = a->rotations[i].coeffs().data();
+    const float* q = b->rotations[i].coeffs().data();
+    for (int c = 0; c < 4; ++c) worst = std::max(worst, std::fabs(p[c] - q[c]));
   }
-  EXPECT_LT(worst, 1e-6);
+  EXPECT_LT(worst, 1e-6f);
 }
 
 }  // namespace

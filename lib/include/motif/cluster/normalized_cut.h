@@ -40,9 +40,9 @@ struct NcutResult {
 // has fewer distinct points than requested (exact duplicates are never split).
 // n = 0 gives an empty result, n = 1 one group. Deterministic for a given seed.
 // W must be square, finite, non-negative and symmetric up to 1e-9 relative (MOTIF_CHECK).
-// Connected components are solved separately: dense eigensolver up to 1500 items, Lanczos
-// (Spectra) above, computing only the eigenpairs needed, so sparse graphs of ~20k items with
-// O(n) non-zeros take seconds.
+// Connected components are solved separately: a dense eigensolver up to 400 items, Lanczos
+// (Spectra) above for only the eigenpairs needed; 20k items with 30 non-zeros each take ~2 s.
+// Gapless spectra (long chains of items) stop at an iteration budget with approximate pairs.
 NcutResult NormalizedCut(const Eigen::MatrixXd& W, const NcutOptions& options);
 // Same on a sparse matrix, which is what large instance graphs are. Explicit zeros are ignored.
 NcutResult NormalizedCut(const Eigen::SparseMatrix<double>& W, const NcutOptions& options);

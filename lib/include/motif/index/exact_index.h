@@ -18,7 +18,7 @@ class ExactIndex final : public NeighborIndex {
 
   void Insert(FrameId id, const float* feature) override;
   void EvictBefore(FrameId id) override;
-  int Query(const float* feature, float radius, std::span<Neighbor> out,
+  int Query(const float* feature, float radius, int run_gap, std::span<Neighbor> out,
             QueryStats* stats) override;
   std::size_t size() const override { return static_cast<std::size_t>(end_ - begin_); }
   std::size_t memory_bytes() const override;

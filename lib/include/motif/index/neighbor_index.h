@@ -41,8 +41,10 @@ class NeighborIndex {
   // Removes every frame with id < `id`.
   virtual void EvictBefore(FrameId id) = 0;
   // Writes up to `out.size()` frames with D <= radius into `out`, nearest first, and returns how
-  // many. `stats` may be null.
-  virtual int Query(const float* feature, float radius, std::span<Neighbor> out,
+  // many. With run_gap > 0 the hits are first split into runs (consecutive hit ids at most
+  // run_gap apart: one earlier occurrence of the move) and only the nearest frame of each run is
+  // returned, so K slots name K distinct earlier occurrences. `stats` may be null.
+  virtual int Query(const float* feature, float radius, int run_gap, std::span<Neighbor> out,
                     QueryStats* stats) = 0;
 
   virtual std::size_t size() const = 0;

@@ -35,7 +35,7 @@ struct AsfSkeleton {
   int dof_total = 0;          // numbers per AMC frame
   std::string name;           // :name
   std::string version;        // :version
-  std::string documentation;  // :documentation (comments removed)
+  std::string documentation;  // :documentation, lines joined by '\n', comments removed
   Eigen::Vector3d root_position = Eigen::Vector3d::Zero();  // :root position (file units)
 };
 
