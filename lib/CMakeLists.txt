@@ -12,6 +12,7 @@ add_library(motif_core
   src/detector.cc
   src/miner.cc
   src/resample.cc
+  src/planted.cc
 )
 add_library(motif::core ALIAS motif_core)
 set_target_properties(motif_core PROPERTIES EXPORT_NAME core OUTPUT_NAME motif_core)

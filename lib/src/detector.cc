@@ -58,6 +58,7 @@ Status DetectorConfig::Validate() const {
   if (k < 1 || k > 4096) return InvalidArgument("K must be in 1..4096");
   if (!(epsilon >= 0) || !std::isfinite(epsilon)) return InvalidArgument("epsilon must be >= 0 (0 = auto)");
   if (!(warmup_s > 0 && warmup_s <= 3600)) return InvalidArgument("warm-up must be in (0, 3600] s");
+  if (!(static_fraction > 0 && static_fraction <= 1)) return InvalidArgument("static fraction must be in (0, 1]");
   if (!(continue_factor >= 1 && continue_factor <= 4)) return InvalidArgument("continue factor must be in [1, 4]");
   if (epsilon_pairs < 10) return InvalidArgument("epsilon sample must have >= 10 pairs");
   if (!(window_s >= 0) || !std::isfinite(window_s)) return InvalidArgument("window must be >= 0 s");
@@ -153,16 +154,18 @@ struct Detector::State {
     return PoseDistance(store.Get(a), store.Get(b), encoder.weights_squared());
   }
 
-  // A segment holds one pose when every sampled frame stays within eps of its first frame.
+  // A segment holds one pose when every sampled frame stays within static_fraction * eps of its
+  // first frame (slow motion still leaves that ball; a held pose only jitters inside it).
   bool IsStatic(FrameId a, FrameId b) const {
     a = std::max(a, store.begin_id());
     if (b <= a) return true;
+    const float limit = static_cast<float>(config.static_fraction) * epsilon;
     const FrameId n = b - a;
     const FrameId step = std::max<FrameId>(1, n / 32);
     for (FrameId f = a + step; f <= b; f += step) {
-      if (D(a, f) > epsilon) return false;
+      if (D(a, f) > limit) return false;
     }
-    return D(a, b) <= epsilon;
+    return D(a, b) <= limit;
   }
 
   Announced* FindAnnounced(TreeId id) {
@@ -394,10 +397,11 @@ struct Detector::State {
       // widen without bound over a slow or held segment.
       const auto nodes = tracker.nodes();
       int added = 0;
-      std::size_t end = nodes.size();
-      while (end > 0 && added < config.k) {
-        std::size_t begin = end - 1;
-        while (begin > 0 && nodes[begin - 1].tree == nodes[end - 1].tree) --begin;
+      std::size_t begin = 0;
+      while (begin < nodes.size() && added < config.k) {
+        // Trees are contiguous in serving order (oldest first); probe from each tree's end.
+        std::size_t end = begin + 1;
+        while (end < nodes.size() && nodes[end].tree == nodes[begin].tree) ++end;
         int per_tree = 0;
         for (std::size_t n = end; n > begin && per_tree < config.branching && added < config.k; --n) {
           const FrameId best = Probe(x, nodes[n - 1].j, newest);
@@ -407,7 +411,7 @@ struct Detector::State {
             ++per_tree;
           }
         }
-        end = begin;
+        begin = end;
       }
     }
     // Seeds: one per distinct earlier occurrence in probe mode; the paper's K nearest otherwise.

@@ -178,114 +178,112 @@ double Uniform01(std::mt19937_64& rng) {
   return static_cast<double>(rng() >> 11) * 0x1.0p-53;
 }
 
-double SquaredDistance(const double* a, const double* b, int dim) {
+double SquaredDistance(const double* a, const double* b, std::size_t dim) {
   double d = 0;
-  for (int c = 0; c < dim; ++c) d += (a[c] - b[c]) * (a[c] - b[c]);
+  for (std::size_t e = 0; e < dim; ++e) d += (a[e] - b[e]) * (a[e] - b[e]);
   return d;
 }
 
 struct Clustering {
-  std::vector<int> assign;
+  std::vector<std::size_t> assign;
   double inertia = std::numeric_limits<double>::infinity();
 };
 
 // One k-means++ seeding followed by Lloyd iterations on m points of `dim` doubles, row-major.
-Clustering KMeansOnce(const std::vector<double>& x, int m, int dim, int k, std::mt19937_64& rng) {
-  const auto point = [&](int p) { return x.data() + static_cast<std::size_t>(p) * static_cast<std::size_t>(dim); };
-  std::vector<double> centers(static_cast<std::size_t>(k) * static_cast<std::size_t>(dim), 0.0);
-  const auto center = [&](int c) { return centers.data() + static_cast<std::size_t>(c) * static_cast<std::size_t>(dim); };
+Clustering KMeansOnce(const std::vector<double>& x, std::size_t m, std::size_t dim, std::size_t k,
+                      std::mt19937_64& rng) {
+  const auto point = [&](std::size_t p) { return x.data() + p * dim; };
+  std::vector<double> centers(k * dim, 0.0);
+  const auto center = [&](std::size_t c) { return centers.data() + c * dim; };
 
-  std::vector<double> d2(static_cast<std::size_t>(m), std::numeric_limits<double>::infinity());
-  int chosen = 0;
-  int next = std::min(m - 1, static_cast<int>(Uniform01(rng) * m));
+  std::vector<double> d2(m, std::numeric_limits<double>::infinity());
+  std::size_t live = 0;
+  std::size_t next = std::min(m - 1, static_cast<std::size_t>(Uniform01(rng) * static_cast<double>(m)));
   while (true) {
-    std::copy(point(next), point(next) + dim, center(chosen));
-    ++chosen;
+    std::copy(point(next), point(next) + dim, center(live));
+    ++live;
     double total = 0;
-    for (int p = 0; p < m; ++p) {
-      d2[static_cast<std::size_t>(p)] = std::min(d2[static_cast<std::size_t>(p)], SquaredDistance(point(p), center(chosen - 1), dim));
-      total += d2[static_cast<std::size_t>(p)];
+    for (std::size_t p = 0; p < m; ++p) {
+      d2[p] = std::min(d2[p], SquaredDistance(point(p), center(live - 1), dim));
+      total += d2[p];
     }
     // Stop early when every point sits on a centre: duplicates are never split.
-    if (chosen == k || total <= 0) break;
+    if (live == k || total <= 0) break;
     const double target = Uniform01(rng) * total;
     double cumulative = 0;
-    next = -1;
-    for (int p = 0; p < m; ++p) {
-      if (d2[static_cast<std::size_t>(p)] <= 0) continue;
+    for (std::size_t p = 0; p < m; ++p) {
+      if (d2[p] <= 0) continue;
       next = p;  // the last positive one absorbs rounding at the top end
-      cumulative += d2[static_cast<std::size_t>(p)];
+      cumulative += d2[p];
       if (cumulative > target) break;
     }
   }
-  const int live = chosen;
 
+  constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
   Clustering out;
-  out.assign.assign(static_cast<std::size_t>(m), -1);
+  out.assign.assign(m, kNone);
   std::vector<double> sums(centers.size());
-  std::vector<int> counts(static_cast<std::size_t>(live));
-  std::vector<char> dead(static_cast<std::size_t>(live), 0);
+  std::vector<std::size_t> counts(live);
+  std::vector<char> retired(live, 0);
   for (int iteration = 0; iteration < kMaxLloydIterations; ++iteration) {
     bool changed = false;
-    for (int p = 0; p < m; ++p) {
-      int best = -1;
+    for (std::size_t p = 0; p < m; ++p) {
+      std::size_t best = kNone;
       double best_d = std::numeric_limits<double>::infinity();
-      for (int c = 0; c < live; ++c) {
-        if (dead[static_cast<std::size_t>(c)]) continue;
+      for (std::size_t c = 0; c < live; ++c) {
+        if (retired[c]) continue;
         const double d = SquaredDistance(point(p), center(c), dim);
         if (d < best_d) {
           best_d = d;
           best = c;
         }
       }
-      if (out.assign[static_cast<std::size_t>(p)] != best) {
-        out.assign[static_cast<std::size_t>(p)] = best;
-        changed = true;
-      }
+      changed = changed || out.assign[p] != best;
+      out.assign[p] = best;
     }
     if (!changed) break;
 
     std::fill(sums.begin(), sums.end(), 0.0);
     std::fill(counts.begin(), counts.end(), 0);
-    for (int p = 0; p < m; ++p) {
-      const int c = out.assign[static_cast<std::size_t>(p)];
-      ++counts[static_cast<std::size_t>(c)];
-      for (int e = 0; e < dim; ++e) sums[static_cast<std::size_t>(c * dim + e)] += point(p)[e];
+    for (std::size_t p = 0; p < m; ++p) {
+      const std::size_t c = out.assign[p];
+      ++counts[c];
+      for (std::size_t e = 0; e < dim; ++e) sums[c * dim + e] += point(p)[e];
     }
-    for (int c = 0; c < live; ++c) {
-      if (counts[static_cast<std::size_t>(c)] == 0) continue;
-      for (int e = 0; e < dim; ++e) {
-        center(c)[e] = sums[static_cast<std::size_t>(c * dim + e)] / counts[static_cast<std::size_t>(c)];
+    for (std::size_t c = 0; c < live; ++c) {
+      if (counts[c] == 0) continue;
+      for (std::size_t e = 0; e < dim; ++e) {
+        center(c)[e] = sums[c * dim + e] / static_cast<double>(counts[c]);
       }
     }
     // An emptied cluster restarts at the point worst served by its centre; if every point is on
     // its centre there is nothing left to separate and the cluster is retired.
-    for (int c = 0; c < live; ++c) {
-      if (counts[static_cast<std::size_t>(c)] != 0 || dead[static_cast<std::size_t>(c)]) continue;
-      int worst = -1;
+    for (std::size_t c = 0; c < live; ++c) {
+      if (counts[c] != 0 || retired[c]) continue;
+      std::size_t worst = kNone;
       double worst_d = 0;
-      for (int p = 0; p < m; ++p) {
-        const int owner = out.assign[static_cast<std::size_t>(p)];
-        if (counts[static_cast<std::size_t>(owner)] < 2) continue;
+      for (std::size_t p = 0; p < m; ++p) {
+        const std::size_t owner = out.assign[p];
+        if (counts[owner] < 2) continue;
         const double d = SquaredDistance(point(p), center(owner), dim);
         if (d > worst_d) {
           worst_d = d;
           worst = p;
         }
       }
-      if (worst < 0) {
-        dead[static_cast<std::size_t>(c)] = 1;
+      if (worst == kNone) {
+        retired[c] = 1;
         continue;
       }
       std::copy(point(worst), point(worst) + dim, center(c));
-      --counts[static_cast<std::size_t>(out.assign[static_cast<std::size_t>(worst)])];
-      counts[static_cast<std::size_t>(c)] = 1;
-      out.assign[static_cast<std::size_t>(worst)] = c;
+      --counts[out.assign[worst]];
+      counts[c] = 1;
+      out.assign[worst] = c;
     }
   }
   out.inertia = 0;
-  for (int p = 0; p < m; ++p) {
-    out.inertia += SquaredDistance(point(p), center(out.assign[static_cast<std::size_t>(p)]), dim);
+  for (std::size_t p = 0; p < m; ++p) {
+    out.inertia += SquaredDistance(point(p), center(out.assign[p]), dim);
   }
   return out;
 }

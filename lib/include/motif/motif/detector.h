@@ -41,6 +41,8 @@ struct DetectorConfig {
   double continue_factor = 1.5;  // a live path continues within continue_factor * eps (hysteresis:
                                  // seeds need eps, so one noisy frame does not break a path)
   bool drop_static = true;       // drop occurrences that hold one pose (no motion)
+  double static_fraction = 0.5;  // ... i.e. whose every frame stays within this fraction of eps
+                                 // of its first frame
   double window_s = 0;           // keep the last window_s seconds; 0 = unbounded (offline)
   double recluster_every_s = 0;  // periodic re-clustering in stream seconds; 0 = on demand
   int groups = 0;                // re-clustering group count; 0 = automatic (eigengap)
