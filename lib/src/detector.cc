@@ -372,6 +372,21 @@ struct Detector::State {
     return best;
   }
 
+  // Appends every frame of i .. i+B-1 within the continuation radius; returns how many.
+  int ProbeAll(const float* x, FrameId i, FrameId newest) {
+    int n = 0;
+    for (int d = 0; d < config.branching; ++d) {
+      const FrameId j = i + d;
+      if (j > newest || !store.Contains(j)) continue;
+      ++stats.probes;
+      if (PoseDistanceBounded(x, store.Get(j), encoder.weights_squared(), continue_radius) <= continue_radius) {
+        column.push_back(j);
+        ++n;
+      }
+    }
+    return n;
+  }
+
   void Process(FrameId t, double time, std::vector<MotifEvent>* events) {
     // The index holds frames older than the exclusion zone only.
     while (next_insert <= t - exclusion) {
@@ -402,8 +417,12 @@ struct Detector::State {
         // Trees are contiguous in serving order (oldest first); probe from each tree's end.
         std::size_t end = begin + 1;
         while (end < nodes.size() && nodes[end].tree == nodes[begin].tree) ++end;
+        // The frontier node (largest matched frame) offers every continuation within the radius,
+        // so the tree can keep up with a repeat up to B-1 times faster despite noisy distances;
+        // the next nodes offer their best one.
         int per_tree = 0;
-        for (std::size_t n = end; n > begin && per_tree < config.branching && added < config.k; --n) {
+        added += ProbeAll(x, nodes[end - 1].j, newest);
+        for (std::size_t n = end - 1; n > begin && per_tree < config.branching - 1 && added < config.k; --n) {
           const FrameId best = Probe(x, nodes[n - 1].j, newest);
           if (best >= 0) {
             column.push_back(best);

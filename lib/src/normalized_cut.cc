@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numeric>
 #include <random>
 #include <unordered_map>
 #include <unordered_set>
@@ -116,10 +117,9 @@ Spectrum SolveDense(const Sparse& g, const std::vector<int>& items, const std::v
   const Index s = static_cast<Index>(items.size());
   Eigen::MatrixXd laplacian = Eigen::MatrixXd::Identity(s, s);
   for (Index a = 0; a < s; ++a) {
-    const int i = items[static_cast<std::size_t>(a)];
+    const int i = items[a];
     for (Sparse::InnerIterator it(g, i); it; ++it) {
-      laplacian(local[static_cast<std::size_t>(it.row())], a) -=
-          it.value() * inv_sqrt_degree[i] * inv_sqrt_degree[it.row()];
+      laplacian(local[it.row()], a) -= it.value() * inv_sqrt_degree[i] * inv_sqrt_degree[it.row()];
     }
   }
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(laplacian);
@@ -143,15 +143,14 @@ class LanczosSolver : public Spectra::SymEigsSolver<ShiftedAffinityOp> {
   }
 };
 
-Spectrum SolveLanczos(const Sparse& g, const std::vector<int>& items,
-                      const std::vector<int>& local, const Eigen::VectorXd& inv_sqrt_degree,
-                      Index wanted) {
+Spectrum SolveLanczos(const Sparse& g, const std::vector<int>& items, const std::vector<int>& local,
+                      const Eigen::VectorXd& inv_sqrt_degree, Index wanted) {
   const Index s = static_cast<Index>(items.size());
   std::vector<Eigen::Triplet<double>> triplets;
   for (Index a = 0; a < s; ++a) {
-    const int i = items[static_cast<std::size_t>(a)];
+    const int i = items[a];
     for (Sparse::InnerIterator it(g, i); it; ++it) {
-      triplets.emplace_back(local[static_cast<std::size_t>(it.row())], static_cast<int>(a),
+      triplets.emplace_back(local[it.row()], static_cast<int>(a),
                             it.value() * inv_sqrt_degree[i] * inv_sqrt_degree[it.row()]);
     }
   }
@@ -167,16 +166,15 @@ Spectrum SolveLanczos(const Sparse& g, const std::vector<int>& items,
   const Index max_restarts = std::clamp<Index>(2'000'000 / s, 100, 1000);
   LanczosSolver solver(op, nev, ncv);
   solver.init();  // fixed-seed start vector: deterministic
-  solver.compute(Spectra::SortRule::LargestAlge, max_restarts, 1e-9, Spectra::SortRule::LargestAlge);
+  solver.compute(Spectra::SortRule::LargestAlge, max_restarts, 1e-9,
+                 Spectra::SortRule::LargestAlge);
   Spectrum out = solver.TopRitzPairs(nev);
   out.values = 2.0 - out.values.array();  // undo the shift: Laplacian eigenvalues, ascending
   return out;
 }
 
 // Deterministic across standard libraries: mt19937_64's output is specified, distributions are not.
-double Uniform01(std::mt19937_64& rng) {
-  return static_cast<double>(rng() >> 11) * 0x1.0p-53;
-}
+double Uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
 
 double SquaredDistance(const double* a, const double* b, std::size_t dim) {
   double d = 0;
@@ -198,7 +196,8 @@ Clustering KMeansOnce(const std::vector<double>& x, std::size_t m, std::size_t d
 
   std::vector<double> d2(m, std::numeric_limits<double>::infinity());
   std::size_t live = 0;
-  std::size_t next = std::min(m - 1, static_cast<std::size_t>(Uniform01(rng) * static_cast<double>(m)));
+  std::size_t next =
+      std::min(m - 1, static_cast<std::size_t>(Uniform01(rng) * static_cast<double>(m)));
   while (true) {
     std::copy(point(next), point(next) + dim, center(live));
     ++live;
@@ -288,14 +287,39 @@ Clustering KMeansOnce(const std::vector<double>& x, std::size_t m, std::size_t d
   return out;
 }
 
+// Connected components of the non-isolated items, each sorted, found by BFS from the smallest
+// unvisited item so the order is deterministic. `local[i]` is item i's index in its component.
+std::vector<std::vector<int>> Components(const Sparse& g, const std::vector<char>& isolated,
+                                         std::vector<int>* local) {
+  const int n = static_cast<int>(g.rows());
+  std::vector<std::vector<int>> components;
+  std::vector<char> seen(isolated);
+  local->assign(isolated.size(), -1);
+  for (int start = 0; start < n; ++start) {
+    if (seen[start]) continue;
+    std::vector<int> items{start};
+    seen[start] = 1;
+    for (std::size_t head = 0; head < items.size(); ++head) {
+      for (Sparse::InnerIterator it(g, items[head]); it; ++it) {
+        if (seen[it.row()]) continue;
+        seen[it.row()] = 1;
+        items.push_back(static_cast<int>(it.row()));
+      }
+    }
+    std::sort(items.begin(), items.end());
+    for (std::size_t a = 0; a < items.size(); ++a) (*local)[items[a]] = static_cast<int>(a);
+    components.push_back(std::move(items));
+  }
+  return components;
+}
+
 NcutResult Cluster(const Sparse& g, const NcutOptions& options) {
   const int n = static_cast<int>(g.rows());
   NcutResult result;
   if (n == 0) return result;
 
-  // Degrees, isolated items and connected components (BFS from the smallest unvisited item).
   Eigen::VectorXd inv_sqrt_degree = Eigen::VectorXd::Zero(n);
-  std::vector<char> isolated(static_cast<std::size_t>(n), 0);
+  std::vector<char> isolated(n, 0);
   int isolated_count = 0;
   for (int i = 0; i < n; ++i) {
     double degree = 0;
@@ -303,61 +327,40 @@ NcutResult Cluster(const Sparse& g, const NcutOptions& options) {
     if (degree > 0) {
       inv_sqrt_degree[i] = 1.0 / std::sqrt(degree);
     } else {
-      isolated[static_cast<std::size_t>(i)] = 1;
+      isolated[i] = 1;
       ++isolated_count;
     }
   }
   const int embedded = n - isolated_count;
-
-  std::vector<std::vector<int>> components;
-  std::vector<int> local(static_cast<std::size_t>(n), -1);
-  {
-    std::vector<char> seen(isolated);
-    for (int start = 0; start < n; ++start) {
-      if (seen[static_cast<std::size_t>(start)]) continue;
-      std::vector<int> items{start};
-      seen[static_cast<std::size_t>(start)] = 1;
-      for (std::size_t head = 0; head < items.size(); ++head) {
-        for (Sparse::InnerIterator it(g, items[head]); it; ++it) {
-          const auto r = static_cast<std::size_t>(it.row());
-          if (!seen[r]) {
-            seen[r] = 1;
-            items.push_back(static_cast<int>(it.row()));
-          }
-        }
-      }
-      std::sort(items.begin(), items.end());
-      for (std::size_t a = 0; a < items.size(); ++a) local[static_cast<std::size_t>(items[a])] = static_cast<int>(a);
-      components.push_back(std::move(items));
-    }
-  }
+  std::vector<int> local;
+  const std::vector<std::vector<int>> components = Components(g, isolated, &local);
 
   int k = 1;
-  std::vector<int> embedded_labels(static_cast<std::size_t>(embedded), 0);
+  std::vector<std::size_t> embedded_labels(embedded, 0);
   if (embedded > 0) {
-    const int fixed = options.groups > 0 ? std::clamp(options.groups - isolated_count, 1, embedded) : 0;
+    const int fixed =
+        options.groups > 0 ? std::clamp(options.groups - isolated_count, 1, embedded) : 0;
     const int wanted = std::min(embedded, std::max(fixed, options.max_groups + 1));
 
     // The Laplacian is block diagonal over components: solve each, then merge the spectra.
-    std::vector<Spectrum> spectra;
-    spectra.reserve(components.size());
     struct Pair {
       double value;
       int component;
-      int column;
+      Index column;
     };
+    std::vector<Spectrum> spectra;
     std::vector<Pair> pairs;
     for (std::size_t c = 0; c < components.size(); ++c) {
       const auto& items = components[c];
-      const Index take = std::min<Index>(wanted, static_cast<Index>(items.size()));
-      Spectrum sp = static_cast<Index>(items.size()) <= kDenseLimit
-                        ? SolveDense(g, items, local, inv_sqrt_degree, take)
-                        : SolveLanczos(g, items, local, inv_sqrt_degree, take);
+      const auto size = static_cast<Index>(items.size());
+      const Index take = std::min<Index>(wanted, size);
+      Spectrum sp = size <= kDenseLimit ? SolveDense(g, items, local, inv_sqrt_degree, take)
+                                        : SolveLanczos(g, items, local, inv_sqrt_degree, take);
       // A connected component has exactly one zero eigenvalue; pin it so components tie exactly.
       sp.values[0] = 0;
-      for (Index j = 1; j < sp.values.size(); ++j) sp.values[j] = std::clamp(sp.values[j], 0.0, 2.0);
       for (Index j = 0; j < sp.values.size(); ++j) {
-        pairs.push_back({sp.values[j], static_cast<int>(c), static_cast<int>(j)});
+        sp.values[j] = std::clamp(sp.values[j], 0.0, 2.0);
+        pairs.push_back({sp.values[j], static_cast<int>(c), j});
       }
       spectra.push_back(std::move(sp));
     }
@@ -365,13 +368,13 @@ NcutResult Cluster(const Sparse& g, const NcutOptions& options) {
     // must share groups the small ones are merged.
     std::sort(pairs.begin(), pairs.end(), [&](const Pair& a, const Pair& b) {
       if (a.value != b.value) return a.value < b.value;
-      const std::size_t sa = components[static_cast<std::size_t>(a.component)].size();
-      const std::size_t sb = components[static_cast<std::size_t>(b.component)].size();
-      if (sa != sb) return sa > sb;
+      const std::size_t size_a = components[a.component].size();
+      const std::size_t size_b = components[b.component].size();
+      if (size_a != size_b) return size_a > size_b;
       if (a.component != b.component) return a.component < b.component;
       return a.column < b.column;
     });
-    pairs.resize(std::min(pairs.size(), static_cast<std::size_t>(wanted)));
+    pairs.resize(std::min<std::size_t>(pairs.size(), wanted));
     for (const Pair& p : pairs) result.eigenvalues.push_back(p.value);
 
     if (fixed > 0) {
@@ -390,36 +393,31 @@ NcutResult Cluster(const Sparse& g, const NcutOptions& options) {
     }
 
     if (k > 1) {
-      // Embedding rows, one per non-isolated item in ascending item order.
-      std::vector<int> row_of(static_cast<std::size_t>(n), -1);
+      // One embedding row per non-isolated item, in item order. Items whose component got no
+      // eigenvector (more components than groups) stay at the origin.
+      const std::size_t dim = static_cast<std::size_t>(k);
+      std::vector<int> row_of(n, -1);
       for (int i = 0, r = 0; i < n; ++i) {
-        if (!isolated[static_cast<std::size_t>(i)]) row_of[static_cast<std::size_t>(i)] = r++;
+        if (!isolated[i]) row_of[i] = r++;
       }
-      std::vector<double> x(static_cast<std::size_t>(embedded) * static_cast<std::size_t>(k), 0.0);
-      for (int j = 0; j < k; ++j) {
-        const Pair& p = pairs[static_cast<std::size_t>(j)];
-        const auto& items = components[static_cast<std::size_t>(p.component)];
-        const Eigen::MatrixXd& vectors = spectra[static_cast<std::size_t>(p.component)].vectors;
+      std::vector<double> x(static_cast<std::size_t>(embedded) * dim, 0.0);
+      for (std::size_t j = 0; j < dim; ++j) {
+        const Pair& p = pairs[j];
+        const auto& items = components[p.component];
+        const Eigen::MatrixXd& vectors = spectra[p.component].vectors;
         for (std::size_t a = 0; a < items.size(); ++a) {
-          const auto row = static_cast<std::size_t>(row_of[static_cast<std::size_t>(items[a])]);
-          x[row * static_cast<std::size_t>(k) + static_cast<std::size_t>(j)] =
-              vectors(static_cast<Index>(a), p.column);
+          x[row_of[items[a]] * dim + j] = vectors(static_cast<Index>(a), p.column);
         }
       }
-      // Rows of items whose component got no eigenvector stay at the origin.
-      for (int r = 0; r < embedded; ++r) {
-        double* row = x.data() + static_cast<std::size_t>(r) * static_cast<std::size_t>(k);
-        double norm = 0;
-        for (int e = 0; e < k; ++e) norm += row[e] * row[e];
-        norm = std::sqrt(norm);
-        if (norm > 0) {
-          for (int e = 0; e < k; ++e) row[e] /= norm;
-        }
+      for (std::size_t r = 0; r < static_cast<std::size_t>(embedded); ++r) {
+        double* row = x.data() + r * dim;
+        const double norm = std::sqrt(std::inner_product(row, row + dim, row, 0.0));
+        if (norm > 0) std::transform(row, row + dim, row, [norm](double v) { return v / norm; });
       }
       std::mt19937_64 rng(options.seed);
       Clustering best;
       for (int restart = 0; restart < options.kmeans_restarts; ++restart) {
-        Clustering c = KMeansOnce(x, embedded, k, k, rng);
+        Clustering c = KMeansOnce(x, static_cast<std::size_t>(embedded), dim, dim, rng);
         if (c.inertia < best.inertia) best = std::move(c);
       }
       embedded_labels = std::move(best.assign);
@@ -427,18 +425,17 @@ NcutResult Cluster(const Sparse& g, const NcutOptions& options) {
   }
 
   // Canonical numbering by first appearance; isolated items each get a group of their own.
-  result.labels.resize(static_cast<std::size_t>(n));
-  std::vector<int> canonical(static_cast<std::size_t>(k), -1);
+  result.labels.resize(n);
+  std::vector<int> canonical(k, -1);
   int next = 0;
   for (int i = 0, r = 0; i < n; ++i) {
-    int& label = result.labels[static_cast<std::size_t>(i)];
-    if (isolated[static_cast<std::size_t>(i)]) {
-      label = next++;
+    if (isolated[i]) {
+      result.labels[i] = next++;
       continue;
     }
-    int& c = canonical[static_cast<std::size_t>(embedded_labels[static_cast<std::size_t>(r++)])];
+    int& c = canonical[embedded_labels[r++]];
     if (c < 0) c = next++;
-    label = c;
+    result.labels[i] = c;
   }
   result.groups = next;
   return result;
@@ -496,14 +493,13 @@ std::vector<int> InheritIds(std::span<const int> old_ids, std::span<const int> l
   std::sort(overlaps.begin(), overlaps.end(), [&](const Overlap& a, const Overlap& b) {
     if (a.count != b.count) return a.count > b.count;
     if (a.old_id != b.old_id) return a.old_id < b.old_id;
-    return label_of_cluster[static_cast<std::size_t>(a.cluster)] <
-           label_of_cluster[static_cast<std::size_t>(b.cluster)];
+    return label_of_cluster[a.cluster] < label_of_cluster[b.cluster];
   });
 
   std::vector<int> id_of_cluster(label_of_cluster.size(), -1);
   std::unordered_set<int> used;
   for (const Overlap& o : overlaps) {
-    int& id = id_of_cluster[static_cast<std::size_t>(o.cluster)];
+    int& id = id_of_cluster[o.cluster];
     if (id >= 0 || used.count(o.old_id) != 0) continue;
     id = o.old_id;
     used.insert(o.old_id);
@@ -513,7 +509,7 @@ std::vector<int> InheritIds(std::span<const int> old_ids, std::span<const int> l
   }
 
   std::vector<int> ids(n);
-  for (std::size_t i = 0; i < n; ++i) ids[i] = id_of_cluster[static_cast<std::size_t>(cluster[i])];
+  for (std::size_t i = 0; i < n; ++i) ids[i] = id_of_cluster[cluster[i]];
   return ids;
 }
 

@@ -38,14 +38,14 @@ Planted MakePlanted(std::uint64_t seed, int blocks, int min_size, int max_size,
   std::uniform_real_distribution<double> coin(0.0, 1.0);
   Planted p;
   p.blocks = blocks;
-  for (int b = 0; b < blocks; ++b) p.truth.insert(p.truth.end(), static_cast<std::size_t>(size(rng)), b);
+  for (int b = 0; b < blocks; ++b) p.truth.insert(p.truth.end(), size(rng), b);
   std::shuffle(p.truth.begin(), p.truth.end(), rng);
   const auto n = static_cast<Eigen::Index>(p.truth.size());
   p.w = Eigen::MatrixXd::Zero(n, n);
   for (Eigen::Index i = 0; i < n; ++i) {
     for (Eigen::Index j = i + 1; j < n; ++j) {
       double v = 0;
-      if (p.truth[static_cast<std::size_t>(i)] == p.truth[static_cast<std::size_t>(j)]) {
+      if (p.truth[i] == p.truth[j]) {
         v = strong(rng);
       } else if (coin(rng) < noise_p) {
         v = weak(rng);
@@ -108,8 +108,8 @@ TEST_P(NcutPlantedTest, AutomaticGroupCountRecoversBlocks) {
   ASSERT_EQ(r.eigenvalues.size(), std::min<std::size_t>(33, p.truth.size()));
   EXPECT_TRUE(std::is_sorted(r.eigenvalues.begin(), r.eigenvalues.end()));
   EXPECT_EQ(r.eigenvalues.front(), 0.0);
-  EXPECT_LT(r.eigenvalues[static_cast<std::size_t>(blocks - 1)], 0.2);
-  EXPECT_GT(r.eigenvalues[static_cast<std::size_t>(blocks)], 0.8);
+  EXPECT_LT(r.eigenvalues[blocks - 1], 0.2);
+  EXPECT_GT(r.eigenvalues[blocks], 0.8);
 }
 
 TEST_P(NcutPlantedTest, GivenGroupCountRecoversBlocks) {
@@ -160,7 +160,7 @@ TEST(NormalizedCutTest, DisconnectedBlocksAreComponents) {
   const NcutResult r = NormalizedCut(p.w, {});
   EXPECT_EQ(r.groups, 5);
   EXPECT_DOUBLE_EQ(AdjustedRandIndex(p.truth, r.labels), 1.0);
-  for (int j = 0; j < 5; ++j) EXPECT_EQ(r.eigenvalues[static_cast<std::size_t>(j)], 0.0);
+  for (int j = 0; j < 5; ++j) EXPECT_EQ(r.eigenvalues[j], 0.0);
   EXPECT_GT(r.eigenvalues[5], 0.5);
 }
 
@@ -183,14 +183,14 @@ TEST(NormalizedCutTest, DuplicateItemsStayTogether) {
   const double between[4][4] = {
       {1, 0.02, 0, 0.01}, {0.02, 1, 0.03, 0}, {0, 0.03, 1, 0.02}, {0.01, 0, 0.02, 1}};
   std::vector<int> truth;
-  for (int b = 0; b < 4; ++b) truth.insert(truth.end(), static_cast<std::size_t>(sizes[static_cast<std::size_t>(b)]), b);
+  for (int b = 0; b < 4; ++b) truth.insert(truth.end(), sizes[b], b);
   std::mt19937_64 rng(3);
   std::shuffle(truth.begin(), truth.end(), rng);
   const auto n = static_cast<Eigen::Index>(truth.size());
   Eigen::MatrixXd w(n, n);
   for (Eigen::Index i = 0; i < n; ++i) {
     for (Eigen::Index j = 0; j < n; ++j) {
-      w(i, j) = between[truth[static_cast<std::size_t>(i)]][truth[static_cast<std::size_t>(j)]];
+      w(i, j) = between[truth[i]][truth[j]];
     }
   }
   const NcutResult r = NormalizedCut(w, {});
@@ -232,16 +232,16 @@ SparsePlanted MakeSparsePlanted(std::uint64_t seed, int n, int blocks, int degre
   cuts.push_back(n);
   std::sort(cuts.begin(), cuts.end());
   SparsePlanted p;
-  std::vector<std::vector<int>> members(static_cast<std::size_t>(blocks));
-  std::vector<int> order(static_cast<std::size_t>(n));
+  std::vector<std::vector<int>> members(blocks);
+  std::vector<int> order(n);
   std::iota(order.begin(), order.end(), 0);
   std::shuffle(order.begin(), order.end(), rng);
-  p.truth.resize(static_cast<std::size_t>(n));
+  p.truth.resize(n);
   for (int b = 0; b < blocks; ++b) {
-    for (int r = cuts[static_cast<std::size_t>(b)]; r < cuts[static_cast<std::size_t>(b) + 1]; ++r) {
-      const int item = order[static_cast<std::size_t>(r)];
-      p.truth[static_cast<std::size_t>(item)] = b;
-      members[static_cast<std::size_t>(b)].push_back(item);
+    for (int r = cuts[b]; r < cuts[b + 1]; ++r) {
+      const int item = order[r];
+      p.truth[item] = b;
+      members[b].push_back(item);
     }
   }
   std::uniform_real_distribution<double> strong(0.5, 1.0);
@@ -253,12 +253,12 @@ SparsePlanted MakeSparsePlanted(std::uint64_t seed, int n, int blocks, int degre
     edges[{std::min(i, j), std::max(i, j)}] = v;
   };
   for (int i = 0; i < n; ++i) {
-    const auto& mine = members[static_cast<std::size_t>(p.truth[static_cast<std::size_t>(i)])];
+    const auto& mine = members[static_cast<std::size_t>(p.truth[i])];
     std::uniform_int_distribution<std::size_t> pick(0, mine.size() - 1);
     for (int d = 0; d < degree; ++d) link(i, mine[pick(rng)], strong(rng));
     for (int d = 0; d < noise; ++d) {
       const int j = any(rng);
-      if (p.truth[static_cast<std::size_t>(j)] != p.truth[static_cast<std::size_t>(i)]) link(i, j, weak(rng));
+      if (p.truth[j] != p.truth[i]) link(i, j, weak(rng));
     }
   }
   std::vector<Eigen::Triplet<double>> triplets;
@@ -330,7 +330,7 @@ TEST(NormalizedCutSparseTest, LanczosMatchesClosedFormSpectrum) {
   ASSERT_EQ(r.eigenvalues.size(), 33u);
   for (std::size_t j = 0; j < 33; ++j) EXPECT_NEAR(r.eigenvalues[j], expected[j], 1e-7) << j;
   EXPECT_EQ(r.groups, 2);
-  for (int i = 0; i < 950; ++i) EXPECT_EQ(r.labels[static_cast<std::size_t>(i)], i < 450 ? 0 : 1);
+  for (int i = 0; i < 950; ++i) EXPECT_EQ(r.labels[i], i < 450 ? 0 : 1);
 }
 
 TEST(NormalizedCutSparseTest, LanczosOnGaplessChain) {
@@ -348,12 +348,13 @@ TEST(NormalizedCutSparseTest, LanczosOnGaplessChain) {
   ASSERT_EQ(r.eigenvalues.size(), 33u);
   for (std::size_t j = 0; j < 33; ++j) {
     EXPECT_NEAR(r.eigenvalues[j], 1 - std::cos(std::numbers::pi * static_cast<double>(j) / (n - 1)),
-                1e-8) << j;
+                1e-8)
+        << j;
   }
   // Growing gaps: the count lands on max_groups, and groups are contiguous runs of the chain.
   EXPECT_EQ(r.groups, 32);
   int runs = 1;
-  for (int i = 1; i < n; ++i) runs += r.labels[static_cast<std::size_t>(i)] != r.labels[static_cast<std::size_t>(i) - 1];
+  for (int i = 1; i < n; ++i) runs += r.labels[i] != r.labels[i - 1];
   EXPECT_EQ(runs, 32);
 }
 
@@ -379,7 +380,7 @@ TEST(NormalizedCutTest, IsolatedItemsGetTheirOwnGroups) {
   }
   for (Eigen::Index a = 0; a < m; ++a) {
     for (Eigen::Index b = 0; b < m; ++b) {
-      w(where[static_cast<std::size_t>(a)], where[static_cast<std::size_t>(b)]) = p.w(a, b);
+      w(where[a], where[b]) = p.w(a, b);
     }
   }
   w(5, 5) = 1.0;  // a self-similarity alone does not connect an item
@@ -388,7 +389,7 @@ TEST(NormalizedCutTest, IsolatedItemsGetTheirOwnGroups) {
   EXPECT_EQ(r.groups, 6);
   EXPECT_DOUBLE_EQ(AdjustedRandIndex(truth, r.labels), 1.0);
   EXPECT_EQ(r.labels[0], 0);
-  EXPECT_EQ(r.eigenvalues.size(), std::min<std::size_t>(33, static_cast<std::size_t>(m)));
+  EXPECT_EQ(r.eigenvalues.size(), std::min<std::size_t>(33, m));
 
   // A given count includes the isolated items.
   NcutOptions options;
@@ -499,8 +500,8 @@ TEST_F(NormalizedCutCheckTest, RejectsAsymmetric) {
 }
 
 TEST_F(NormalizedCutCheckTest, RejectsNegativeAndNonFinite) {
-  for (double bad : {-0.1, std::numeric_limits<double>::quiet_NaN(),
-                     std::numeric_limits<double>::infinity()}) {
+  for (double bad :
+       {-0.1, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
     Eigen::MatrixXd w = Eigen::MatrixXd::Ones(3, 3);
     w(2, 1) = w(1, 2) = bad;
     EXPECT_THROW(NormalizedCut(w, {}), CheckError) << bad;
@@ -527,7 +528,7 @@ TEST_F(NormalizedCutCheckTest, InheritIdsRejectsBadArguments) {
   const std::vector<int> one{0};
   EXPECT_THROW(InheritIds(two, one, &next), CheckError);
   EXPECT_THROW(InheritIds(two, two, nullptr), CheckError);
-  EXPECT_THROW(InheritIds(std::vector<int>{5}, one, &next), CheckError);   // old id >= next_id
+  EXPECT_THROW(InheritIds(std::vector<int>{5}, one, &next), CheckError);  // old id >= next_id
   EXPECT_THROW(InheritIds(std::vector<int>{-2}, one, &next), CheckError);
   EXPECT_THROW(InheritIds(one, std::vector<int>{-1}, &next), CheckError);  // negative label
 }
@@ -553,7 +554,7 @@ TEST(InheritIdsTest, UnchangedDataKeepsEveryId) {
   Eigen::MatrixXd shuffled(n, n);
   for (Eigen::Index i = 0; i < n; ++i) {
     for (Eigen::Index j = 0; j < n; ++j) {
-      shuffled(i, j) = p.w(perm[static_cast<std::size_t>(i)], perm[static_cast<std::size_t>(j)]);
+      shuffled(i, j) = p.w(perm[i], perm[j]);
     }
   }
   NcutOptions options;
@@ -577,8 +578,8 @@ TEST(InheritIdsTest, SplitKeepsIdOnLargerPart) {
   labels.insert(labels.end(), 12, 1);
   int next_id = 10;
   const std::vector<int> ids = InheritIds(old_ids, labels, &next_id);
-  for (int i = 0; i < 8; ++i) EXPECT_EQ(ids[static_cast<std::size_t>(i)], 10);
-  for (int i = 8; i < 20; ++i) EXPECT_EQ(ids[static_cast<std::size_t>(i)], 7);
+  for (int i = 0; i < 8; ++i) EXPECT_EQ(ids[i], 10);
+  for (int i = 8; i < 20; ++i) EXPECT_EQ(ids[i], 7);
   EXPECT_EQ(next_id, 11);
 }
 
