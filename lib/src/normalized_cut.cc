@@ -25,8 +25,8 @@ using Index = Eigen::Index;
 using Sparse = Eigen::SparseMatrix<double>;
 using RowSparse = Eigen::SparseMatrix<double, Eigen::RowMajor>;
 
-// Components up to this size get a full dense solve: cheap there, and exact for repeated
-// eigenvalues, which a single-vector Lanczos run can miss.
+// Components up to this size get a full dense solve, exact whatever the spectrum. It grows as
+// n^3 (~0.1 s at 400 items, ~5 s at 1500), while Lanczos for 33 pairs takes ~0.05 s at 1500.
 constexpr Index kDenseLimit = 400;
 constexpr int kMaxLloydIterations = 300;
 
@@ -92,7 +92,7 @@ Sparse CleanSparse(const Sparse& w) {
 class ShiftedAffinityOp {
  public:
   using Scalar = double;
-  explicit ShiftedAffinityOp(const RowSparse& m) : affinity_(m) {}
+  explicit ShiftedAffinityOp(const RowSparse& affinity) : affinity_(affinity) {}
   Index rows() const { return affinity_.rows(); }
   Index cols() const { return affinity_.cols(); }
   void perform_op(const double* x_in, double* y_out) const {

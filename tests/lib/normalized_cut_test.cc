@@ -253,7 +253,7 @@ SparsePlanted MakeSparsePlanted(std::uint64_t seed, int n, int blocks, int degre
     edges[{std::min(i, j), std::max(i, j)}] = v;
   };
   for (int i = 0; i < n; ++i) {
-    const auto& mine = members[static_cast<std::size_t>(p.truth[i])];
+    const auto& mine = members[p.truth[i]];
     std::uniform_int_distribution<std::size_t> pick(0, mine.size() - 1);
     for (int d = 0; d < degree; ++d) link(i, mine[pick(rng)], strong(rng));
     for (int d = 0; d < noise; ++d) {
@@ -375,7 +375,7 @@ TEST(NormalizedCutTest, IsolatedItemsGetTheirOwnGroups) {
       truth.push_back(100 + static_cast<int>(i));
     } else {
       where.push_back(i);
-      truth.push_back(p.truth[static_cast<std::size_t>(src++)]);
+      truth.push_back(p.truth[src++]);
     }
   }
   for (Eigen::Index a = 0; a < m; ++a) {
@@ -561,7 +561,7 @@ TEST(InheritIdsTest, UnchangedDataKeepsEveryId) {
   options.seed = 8;
   const NcutResult second = NormalizedCut(shuffled, options);
   std::vector<int> old_ids(perm.size());
-  for (std::size_t i = 0; i < perm.size(); ++i) old_ids[i] = ids[static_cast<std::size_t>(perm[i])];
+  for (std::size_t i = 0; i < perm.size(); ++i) old_ids[i] = ids[perm[i]];
   EXPECT_NE(second.labels, first.labels);  // the renaming is not trivial
   EXPECT_EQ(InheritIds(old_ids, second.labels, &next_id), old_ids);
   EXPECT_EQ(next_id, 40 + first.groups);

@@ -22,7 +22,7 @@ motif_cli_test(info_bvh 0 ARGS info ${D}/131_01.bvh STDOUT "frames +994.*fps +12
 motif_cli_test(info_amc 0 ARGS info ${D}/charleston1.amc ${D}/charleston2.amc
                STDOUT "frames +506.*frames +546")
 motif_cli_test(info_json 0 ARGS info --json ${D}/131_02.bvh
-               STDOUT "\"format\":\"bvh\".*\"frames\":1247.*\"joints\":31.*\"path\":")
+               STDOUT "\"path\":.*\"format\":\"bvh\".*\"joints\":31.*\"frames\":1247.*\"fps\":120")
 motif_cli_test(info_fps_override 0 ARGS info --fps 60 ${D}/charleston1.amc STDOUT "fps +60")
 motif_cli_test(info_explicit_asf 0 ARGS info --asf ${D}/charleston.asf ${B}/noasf/orphan.amc
                STDOUT "frames +3")
@@ -50,3 +50,24 @@ motif_cli_test(bad_no_files 2 ARGS info STDERR "^error: .*files")
 motif_cli_test(bad_fps_negative 2 ARGS info --fps -3 ${D}/131_01.bvh STDERR "^error: .*fps")
 motif_cli_test(bad_fps_text 2 ARGS info --fps fast ${D}/131_01.bvh STDERR "^error: .*fps")
 motif_cli_test(help 0 ARGS --help STDOUT "info")
+
+# motif mine.
+motif_cli_test(mine_summary 0 ARGS mine ${D}/charleston1.amc ${D}/charleston2.amc
+               STDOUT "motif mine: 2 inputs, 1052 frames.*group [0-9]+ \\(rank 1\\): [0-9]+ instances.*charleston[12].amc")
+motif_cli_test(mine_json 0 ARGS mine ${D}/131_01.bvh ${D}/131_02.bvh --json -
+               STDOUT "\"format\": \"motifstream.mine/1\".*\"inputs\".*\"first_frame\": 994.*\"groups\".*\"rank\": 1.*\"global_start\".*\"start_s\".*\"stats\".*\"frames_per_second\"")
+motif_cli_test(mine_events 0 ARGS mine ${D}/131_02.bvh --events -
+               STDOUT "\"type\":\"onset\".*\"type\":\"instance\".*\"type\":\"groups\"")
+motif_cli_test(mine_paper_mode 0 ARGS mine ${D}/131_02.bvh --paper --epsilon paper --k 16 --branching 2
+               STDOUT "motif mine: 1 input")
+motif_cli_test(mine_bad_lambda 2 ARGS mine ${D}/131_02.bvh --lambda -1 STDERR "^error: .*lambda")
+motif_cli_test(mine_bad_epsilon 2 ARGS mine ${D}/131_02.bvh --epsilon big STDERR "^error: --epsilon: expected 'auto', 'paper' or a positive number")
+motif_cli_test(mine_bad_groups 2 ARGS mine ${D}/131_02.bvh --groups 0 STDERR "^error: --groups")
+motif_cli_test(mine_bad_index 2 ARGS mine ${D}/131_02.bvh --index annoy STDERR "^error: .*index")
+motif_cli_test(mine_bad_k 2 ARGS mine ${D}/131_02.bvh --k 0 STDERR "^error: .*k")
+motif_cli_test(mine_bad_weights 2 ARGS mine ${D}/131_02.bvh --weights "Hips" STDERR "^error: --weights: .*PATTERN=WEIGHT")
+motif_cli_test(mine_no_weighted_joint 2 ARGS mine ${D}/131_02.bvh --weights "*=0" STDERR "^error: no joint has a positive weight")
+motif_cli_test(mine_bad_json_folder 2 ARGS mine ${D}/131_02.bvh --json /nonexistent/dir/out.json STDERR "^error: --json: folder")
+motif_cli_test(mine_mixed_rigs 2 ARGS mine ${D}/131_02.bvh ${D}/charleston1.amc STDERR "^error: input 2 has another skeleton")
+motif_cli_test(mine_bad_file 2 ARGS mine ${B}/nan.bvh STDERR "^error: [^\n]*nan.bvh:20: ")
+motif_cli_test(mine_bad_window 2 ARGS mine ${D}/131_02.bvh --window 0.5 STDERR "^error: window must be at least")

@@ -29,7 +29,7 @@ int RunInfo(const InfoOptions& opts) {
       if (w[j] > 0) weighted.push_back(c.skeleton.names[j]);
     }
     if (opts.json) {
-      nlohmann::json j;
+      nlohmann::ordered_json j;
       j["path"] = in.path;
       j["format"] = c.format;
       j["joints"] = c.skeleton.joint_count();

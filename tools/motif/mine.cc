@@ -95,8 +95,8 @@ CLI::App* AddMineCommand(CLI::App& app, MineOptions* opts) {
 
 namespace {
 
-nlohmann::json EventJson(const MotifEvent& e, double fps) {
-  nlohmann::json j;
+nlohmann::ordered_json EventJson(const MotifEvent& e, double fps) {
+  nlohmann::ordered_json j;
   j["type"] = ToString(e.type);
   j["frame"] = e.frame;
   j["t"] = static_cast<double>(e.frame) / fps;
@@ -189,9 +189,9 @@ int RunMine(const MineOptions& opts) {
     if (!WriteTo(opts.events, text, &err)) return ReportError(err);
   }
   if (!opts.json.empty()) {
-    nlohmann::json j;
+    nlohmann::ordered_json j;
     j["format"] = "motifstream.mine/1";
-    j["inputs"] = nlohmann::json::array();
+    j["inputs"] = nlohmann::ordered_json::array();
     for (std::size_t i = 0; i < clips.size(); ++i) {
       j["inputs"].push_back({{"path", (*inputs)[i].path},
                              {"frames", r.input_frames[i]},
@@ -217,10 +217,10 @@ int RunMine(const MineOptions& opts) {
                    {"seed", c.seed},
                    {"fps", r.fps}};
     j["frames"] = r.frames;
-    j["groups"] = nlohmann::json::array();
+    j["groups"] = nlohmann::ordered_json::array();
     for (const MinedGroup& g : r.groups) {
-      nlohmann::json gj = {{"id", g.id}, {"rank", g.rank}, {"total_s", g.total_s}};
-      gj["instances"] = nlohmann::json::array();
+      nlohmann::ordered_json gj = {{"id", g.id}, {"rank", g.rank}, {"total_s", g.total_s}};
+      gj["instances"] = nlohmann::ordered_json::array();
       for (const MinedInstance& m : g.instances) {
         gj["instances"].push_back({{"input", m.input},
                                    {"start", m.start},
