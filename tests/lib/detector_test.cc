@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <map>
+#include <set>
 
 #include <gtest/gtest.h>
 
@@ -230,6 +231,54 @@ TEST(DetectorConfig, ValidityTable) {
     EXPECT_FALSE(cfg.Validate().ok()) << c.name;
     EXPECT_FALSE(Detector::Create(CmuLikeSkeleton(), cfg).ok()) << c.name;
   }
+}
+
+}  // namespace
+}  // namespace motif
+
+namespace motif {
+namespace {
+
+TEST(Detector, ReclusteringUnchangedDataKeepsEveryIdAndRunsPeriodically) {
+  const double fps = 120;
+  MotionGen gen(CmuLikeSkeleton().joint_count(), fps);
+  StreamBuilder b(fps);
+  for (int round = 0; round < 3; ++round) {
+    b.Add(gen.Wander(2.0, 10 + static_cast<unsigned>(round)));
+    b.Add(gen.Move(1.5, 7, 1.0));
+    b.Add(gen.Wander(2.0, 20 + static_cast<unsigned>(round)));
+    b.Add(gen.Move(1.2, 8, 1.0));
+  }
+  DetectorConfig cfg = DefaultDetectorConfig(fps);
+  cfg.epsilon = 1.0;
+  cfg.recluster_every_s = 5.0;
+  auto det = Detector::Create(b.clip().skeleton, cfg);
+  ASSERT_TRUE(det.ok());
+  std::vector<MotifEvent> events;
+  for (std::size_t f = 0; f < b.clip().frame_count(); ++f) {
+    det->Push({static_cast<double>(f) / fps, b.clip().Pose(f)}, &events);
+  }
+  det->Finish(&events);
+  int periodic = 0;
+  for (const auto& e : events) periodic += e.type == MotifEvent::Type::kGroupsUpdated;
+  // Every 5 s once there are instances to cluster (none in the first seconds).
+  EXPECT_GE(periodic, 2);
+  events.clear();
+  det->Recluster(&events);
+  const auto before = det->instances();
+  ASSERT_GE(before.size(), 4u);
+  events.clear();
+  det->Recluster(&events);
+  ASSERT_EQ(events.size(), 1u);
+  EXPECT_EQ(events[0].type, MotifEvent::Type::kGroupsUpdated);
+  EXPECT_EQ(events[0].changed, 0);
+  const auto after = det->instances();
+  ASSERT_EQ(before.size(), after.size());
+  for (std::size_t i = 0; i < before.size(); ++i) EXPECT_EQ(before[i].group, after[i].group);
+  // The two planted moves end up in two different groups.
+  std::set<int> groups;
+  for (const auto& in : after) groups.insert(in.group);
+  EXPECT_GE(groups.size(), 2u);
 }
 
 }  // namespace
