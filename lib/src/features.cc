@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "motif/motion/rotation.h"
@@ -208,18 +209,6 @@ void FeatureEncoder::Lift(std::span<const float> feature, std::span<float> out) 
   }
 }
 
-float PoseDistance(const float* a, const float* b, std::span<const float> weights_sq) {
-  float d = 0;
-  for (std::size_t k = 0; k < weights_sq.size(); ++k) {
-    const float* x = a + 4 * k;
-    const float* y = b + 4 * k;
-    const float dot = x[0] * y[0] + x[1] * y[1] + x[2] * y[2] + x[3] * y[3];
-    // |x -+ y|^2 = |x|^2 + |y|^2 -+ 2 x.y with |x| = |y| = w_k; the min takes the sign of x.y.
-    d += std::sqrt(std::max(0.0f, 2.0f * (weights_sq[k] - std::fabs(dot))));
-  }
-  return d;
-}
-
 float PoseDistanceBounded(const float* a, const float* b, std::span<const float> weights_sq,
                           float limit) {
   float d = 0;
@@ -231,6 +220,10 @@ float PoseDistanceBounded(const float* a, const float* b, std::span<const float>
     if (d > limit) return d;
   }
   return d;
+}
+
+float PoseDistance(const float* a, const float* b, std::span<const float> weights_sq) {
+  return PoseDistanceBounded(a, b, weights_sq, std::numeric_limits<float>::infinity());
 }
 
 EpsilonEstimate EstimateEpsilon(std::span<const float> features, int dims,

@@ -29,15 +29,6 @@ constexpr int kMaxSegmentDofs = 7;  // tx ty tz rx ry rz l, each at most once
 constexpr std::size_t kMaxRotations = std::size_t{1} << 28;  // same bound as the BVH reader
 constexpr double kDefaultFps = 120.0;
 
-char LowerAscii(char c) { return (c >= 'A' && c <= 'Z') ? static_cast<char>(c - 'A' + 'a') : c; }
-
-bool IEquals(std::string_view a, std::string_view b) {
-  if (a.size() != b.size()) return false;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    if (LowerAscii(a[i]) != LowerAscii(b[i])) return false;
-  }
-  return true;
-}
 
 std::string Quote(std::string_view s) {
   std::string out = "'";
@@ -78,8 +69,8 @@ std::optional<std::array<Axis, 3>> ParseAxisOrder(std::string_view tok) {
 
 bool IsLimitValue(std::string_view tok) {
   // Acclaim limits may be unbounded: "(-inf inf)".
-  return ParseDouble(tok).has_value() || IEquals(tok, "inf") || IEquals(tok, "-inf") ||
-         IEquals(tok, "+inf");
+  return ParseDouble(tok).has_value() || EqualsIgnoreCase(tok, "inf") || EqualsIgnoreCase(tok, "-inf") ||
+         EqualsIgnoreCase(tok, "+inf");
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -175,7 +166,7 @@ std::optional<Error> AsfParser::SkipUnknownKey(bool line_start, std::string_view
 }
 
 int AsfParser::Lookup(std::string_view name) const {
-  if (IEquals(name, "root")) return 0;
+  if (EqualsIgnoreCase(name, "root")) return 0;
   const auto it = bone_index_.find(ToLower(name));
   return it == bone_index_.end() ? -1 : it->second;
 }
@@ -250,18 +241,18 @@ std::optional<Error> AsfParser::ParseUnits() {
   while (!AtSectionEnd()) {
     const bool line_start = s_.NextIsOnNewLine();
     const std::string_view key = *s_.Next();
-    if (IEquals(key, "mass") || IEquals(key, "length")) {
+    if (EqualsIgnoreCase(key, "mass") || EqualsIgnoreCase(key, "length")) {
       double v = 0;
       if (auto err = ReadDoubles({&v, 1}, Quote(key))) return err;
       if (!(v > 0)) return s_.Fail(Quote(key) + " must be positive, got " + std::to_string(v));
-      (IEquals(key, "mass") ? out_.mass_scale : out_.length_scale) = v;
-    } else if (IEquals(key, "angle")) {
+      (EqualsIgnoreCase(key, "mass") ? out_.mass_scale : out_.length_scale) = v;
+    } else if (EqualsIgnoreCase(key, "angle")) {
       const auto unit = s_.Next();
       if (unit &&
-          (IEquals(*unit, "deg") || IEquals(*unit, "degree") || IEquals(*unit, "degrees"))) {
+          (EqualsIgnoreCase(*unit, "deg") || EqualsIgnoreCase(*unit, "degree") || EqualsIgnoreCase(*unit, "degrees"))) {
         out_.degrees = true;
       } else if (unit &&
-                 (IEquals(*unit, "rad") || IEquals(*unit, "radian") || IEquals(*unit, "radians"))) {
+                 (EqualsIgnoreCase(*unit, "rad") || EqualsIgnoreCase(*unit, "radian") || EqualsIgnoreCase(*unit, "radians"))) {
         out_.degrees = false;
       } else {
         return s_.Fail("expected 'deg' or 'rad' after 'angle', got " +
@@ -278,9 +269,9 @@ std::optional<Error> AsfParser::ParseRoot() {
   while (!AtSectionEnd()) {
     const bool line_start = s_.NextIsOnNewLine();
     const std::string_view key = *s_.Next();
-    if (IEquals(key, "order")) {
+    if (EqualsIgnoreCase(key, "order")) {
       if (auto err = ReadDofList(&root_dofs_, /*root=*/true, "the root")) return err;
-    } else if (IEquals(key, "axis")) {
+    } else if (EqualsIgnoreCase(key, "axis")) {
       const auto tok = s_.Next();
       const auto order = tok ? ParseAxisOrder(*tok) : std::nullopt;
       if (!order) {
@@ -288,11 +279,11 @@ std::optional<Error> AsfParser::ParseRoot() {
                        (tok ? Quote(*tok) : std::string("end of file")));
       }
       root_axis_order_ = *order;
-    } else if (IEquals(key, "position")) {
+    } else if (EqualsIgnoreCase(key, "position")) {
       std::array<double, 3> p{};
       if (auto err = ReadDoubles(p, "the root's 'position'")) return err;
       out_.root_position = Eigen::Vector3d(p[0], p[1], p[2]);
-    } else if (IEquals(key, "orientation")) {
+    } else if (EqualsIgnoreCase(key, "orientation")) {
       if (auto err = ReadDoubles(root_orientation_, "the root's 'orientation'")) return err;
     } else if (auto err = SkipUnknownKey(line_start, key, ":root")) {
       return err;
@@ -304,7 +295,7 @@ std::optional<Error> AsfParser::ParseRoot() {
 std::optional<Error> AsfParser::ParseBones() {
   while (!AtSectionEnd()) {
     const std::string_view begin = *s_.Next();
-    if (!IEquals(begin, "begin")) {
+    if (!EqualsIgnoreCase(begin, "begin")) {
       return s_.Fail("expected 'begin' of a bone block in :bonedata, got " + Quote(begin));
     }
     AsfBone bone;
@@ -316,7 +307,7 @@ std::optional<Error> AsfParser::ParseBones() {
       const auto tok = s_.Next();
       if (!tok) break;
       const std::string_view key = *tok;
-      if (IEquals(key, "end")) {
+      if (EqualsIgnoreCase(key, "end")) {
         closed = true;
         break;
       }
@@ -327,26 +318,26 @@ std::optional<Error> AsfParser::ParseBones() {
       const std::string owner = bone.name.empty()
                                     ? "the bone that begins on line " + std::to_string(bone.line)
                                     : "bone " + Quote(bone.name);
-      if (IEquals(key, "id")) {
+      if (EqualsIgnoreCase(key, "id")) {
         const auto id = s_.Next();
         if (!id || !ParseInt(*id)) {
           return s_.Fail("expected an integer after 'id', got " +
                          (id ? Quote(*id) : std::string("end of file")));
         }
-      } else if (IEquals(key, "name")) {
+      } else if (EqualsIgnoreCase(key, "name")) {
         const auto name = s_.Next();
-        if (!name || IEquals(*name, "end") || name->front() == ':') {
+        if (!name || EqualsIgnoreCase(*name, "end") || name->front() == ':') {
           return s_.Fail("expected a bone name after 'name', got " +
                          (name ? Quote(*name) : std::string("end of file")));
         }
         bone.name = std::string(*name);
-      } else if (IEquals(key, "direction")) {
+      } else if (EqualsIgnoreCase(key, "direction")) {
         std::array<double, 3> d{};
         if (auto err = ReadDoubles(d, "'direction' of " + owner)) return err;
         bone.direction = Eigen::Vector3d(d[0], d[1], d[2]);
-      } else if (IEquals(key, "length")) {
+      } else if (EqualsIgnoreCase(key, "length")) {
         if (auto err = ReadDoubles({&bone.length, 1}, "'length' of " + owner)) return err;
-      } else if (IEquals(key, "axis")) {
+      } else if (EqualsIgnoreCase(key, "axis")) {
         if (auto err = ReadDoubles(bone.axis_angles, "'axis' of " + owner)) return err;
         const auto order_tok = s_.Next();
         const auto order = order_tok ? ParseAxisOrder(*order_tok) : std::nullopt;
@@ -356,10 +347,10 @@ std::optional<Error> AsfParser::ParseBones() {
                          (order_tok ? Quote(*order_tok) : std::string("end of file")));
         }
         bone.axis_order = *order;
-      } else if (IEquals(key, "dof")) {
+      } else if (EqualsIgnoreCase(key, "dof")) {
         if (auto err = ReadDofList(&bone.dofs, /*root=*/false, owner)) return err;
         have_dofs = true;
-      } else if (IEquals(key, "limits")) {
+      } else if (EqualsIgnoreCase(key, "limits")) {
         const int line = s_.line();
         std::size_t count = 0;
         while (const auto v = s_.Peek()) {
@@ -410,7 +401,7 @@ std::optional<Error> AsfParser::ParseHierarchy() {
   parent_line_.assign(segments, 0);
   children_.assign(segments, {});
   const auto begin = s_.Next();
-  if (!begin || !IEquals(*begin, "begin")) {
+  if (!begin || !EqualsIgnoreCase(*begin, "begin")) {
     return s_.Fail("expected 'begin' after ':hierarchy', got " +
                    (begin ? Quote(*begin) : std::string("end of file")));
   }
@@ -420,7 +411,7 @@ std::optional<Error> AsfParser::ParseHierarchy() {
       return s_.Fail("':hierarchy' is not closed: expected 'end' before " +
                      (tok ? Quote(*tok) : std::string("the end of file")));
     }
-    if (IEquals(*tok, "end")) break;
+    if (EqualsIgnoreCase(*tok, "end")) break;
     const int line = s_.line();
     const int parent = Lookup(*tok);
     if (parent < 0) {
@@ -457,23 +448,23 @@ Result<AsfSkeleton> AsfParser::Parse() {
                      Quote(key));
     }
     std::optional<Error> err;
-    if (IEquals(key, ":version")) {
+    if (EqualsIgnoreCase(key, ":version")) {
       out_.version = Original(s_.RestOfLine());
-    } else if (IEquals(key, ":name")) {
+    } else if (EqualsIgnoreCase(key, ":name")) {
       out_.name = Original(s_.RestOfLine());
-    } else if (IEquals(key, ":units")) {
+    } else if (EqualsIgnoreCase(key, ":units")) {
       err = ParseUnits();
-    } else if (IEquals(key, ":documentation")) {
+    } else if (EqualsIgnoreCase(key, ":documentation")) {
       out_.documentation = SkipFreeText();
-    } else if (IEquals(key, ":root")) {
+    } else if (EqualsIgnoreCase(key, ":root")) {
       if (have_root_) return s_.Fail("second ':root' section");
       have_root_ = true;
       err = ParseRoot();
-    } else if (IEquals(key, ":bonedata")) {
+    } else if (EqualsIgnoreCase(key, ":bonedata")) {
       if (have_bones_) return s_.Fail("second ':bonedata' section");
       have_bones_ = true;
       err = ParseBones();
-    } else if (IEquals(key, ":hierarchy")) {
+    } else if (EqualsIgnoreCase(key, ":hierarchy")) {
       if (have_hierarchy_) return s_.Fail("second ':hierarchy' section");
       if (!have_bones_) return s_.Fail("':hierarchy' before ':bonedata'");
       have_hierarchy_ = true;
@@ -733,9 +724,9 @@ Result<Clip> ParseAmc(const AsfSkeleton& asf, std::string_view text, const std::
       if (frame_index >= 0) {
         return s.Fail("header line " + Quote(tok) + " after the first frame");
       }
-      if (IEquals(tok, ":DEGREES")) {
+      if (EqualsIgnoreCase(tok, ":DEGREES")) {
         degrees = true;
-      } else if (IEquals(tok, ":RADIANS")) {
+      } else if (EqualsIgnoreCase(tok, ":RADIANS")) {
         degrees = false;
       }
       angle_scale = degrees ? kDegToRad : 1.0;
@@ -779,11 +770,11 @@ Result<Clip> ParseAmc(const AsfSkeleton& asf, std::string_view text, const std::
     }
     // A bone line: find its segment.
     std::size_t seg = joints;
-    if (const std::size_t guess = next_after[prev_seg]; IEquals(sk.names[guess], tok)) {
+    if (const std::size_t guess = next_after[prev_seg]; EqualsIgnoreCase(sk.names[guess], tok)) {
       seg = guess;
     } else {
       for (std::size_t k = 0; k < joints; ++k) {
-        if (IEquals(sk.names[k], tok)) {
+        if (EqualsIgnoreCase(sk.names[k], tok)) {
           seg = k;
           break;
         }

@@ -53,5 +53,8 @@ std::optional<long long> ParseInt(std::string_view token);
 
 // Lower-cases ASCII.
 std::string ToLower(std::string_view s);
+char LowerAscii(char c);
+// ASCII case-insensitive equality.
+bool EqualsIgnoreCase(std::string_view a, std::string_view b);
 
 }  // namespace motif::stream
