@@ -45,3 +45,22 @@ if(MOTIF_BUILD_BENCHMARKS)
     message(STATUS "Google Benchmark not found: micro-benchmarks disabled")
   endif()
 endif()
+
+# Header self-containment: one translation unit per public lib header, compiled with only the
+# project's include folder, Eigen and Boost on the path.
+file(GLOB_RECURSE core_headers RELATIVE ${PROJECT_SOURCE_DIR}/lib/include CONFIGURE_DEPENDS
+     ${PROJECT_SOURCE_DIR}/lib/include/motif/*.h)
+set(header_tus "")
+foreach(h ${core_headers})
+  string(MAKE_C_IDENTIFIER ${h} id)
+  set(tu ${CMAKE_CURRENT_BINARY_DIR}/header_check/${id}.cc)
+  file(GENERATE OUTPUT ${tu} CONTENT "#include \"${h}\"\n#include \"${h}\"\n")
+  list(APPEND header_tus ${tu})
+endforeach()
+add_library(motif_header_check OBJECT ${header_tus})
+target_include_directories(motif_header_check PRIVATE ${PROJECT_SOURCE_DIR}/lib/include)
+target_link_libraries(motif_header_check PRIVATE Eigen3::Eigen motif_warnings)
+if(TARGET Boost::headers)
+  target_link_libraries(motif_header_check PRIVATE Boost::headers)
+endif()
+target_compile_features(motif_header_check PRIVATE cxx_std_20)
