@@ -140,7 +140,7 @@ struct Detector::State {
     window = c.window_frames();
     epsilon = static_cast<float>(c.epsilon);
     continue_radius = static_cast<float>(c.continue_factor) * epsilon;
-    column.reserve(static_cast<std::size_t>(2 * c.k + 2));
+    column.reserve(static_cast<std::size_t>(2 * c.k + 2 * c.branching + 2));  // probes + seeds
     neighbors.resize(static_cast<std::size_t>(c.k));
     path_events.reserve(static_cast<std::size_t>(4 * c.k));
     announced.reserve(64);
