@@ -118,7 +118,6 @@ struct Detector::State {
   std::int64_t window = 0;
   float epsilon = 0;
   float continue_radius = 0;
-  double cumulative = 0;
   FrameId processed = 0;    // frames run through the pipeline
   FrameId next_insert = 0;  // next frame to enter the index
   int next_group = 0;
@@ -275,7 +274,7 @@ struct Detector::State {
       for (int c = 0; c < n; ++c) {
         const FrameId s = tr.j0 + span * c / n;
         const FrameId e = tr.j0 + span * (c + 1) / n;
-        if (drop_static_cycle(s, e)) continue;
+        if (IsStaticCycle(s, e)) continue;
         EmitInstance(s, e, prev_start, s, entry.group, c + 1, t, time, events);
         prev_start = s;
       }
@@ -302,7 +301,7 @@ struct Detector::State {
     }
   }
 
-  bool drop_static_cycle(FrameId s, FrameId e) const {
+  bool IsStaticCycle(FrameId s, FrameId e) const {
     return config.drop_static && e - s >= 2 && store.Contains(s) && IsStatic(s, e - 1);
   }
 
@@ -500,12 +499,8 @@ void Detector::Push(const Frame& frame, std::vector<MotifEvent>* events) {
   MOTIF_CHECK(static_cast<int>(frame.rotations.size()) == s.encoder.pose_joint_count(),
               "Frame::rotations must hold every skeleton joint");
   const FrameId t = s.store.end_id();
-  const bool has_prev = t > 0 && s.store.Contains(t - 1);
-  // Encode into a scratch slot first: the motion increment needs the previous frame.
-  float* x = s.store.Append(0);
+  float* x = s.store.Append();
   s.encoder.Encode(frame.rotations, std::span<float>(x, static_cast<std::size_t>(s.encoder.dims())));
-  if (has_prev) s.cumulative += s.D(t - 1, t);
-  s.store.SetCumulativeMotion(t, s.cumulative);
   ++s.stats.frames;
   if (s.epsilon <= 0) {
     s.held_times.push_back(frame.t);

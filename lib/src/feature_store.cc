@@ -13,31 +13,26 @@ FeatureStore::FeatureStore(int dims, std::int64_t window_frames)
   capacity_ = cap;
   mask_ = cap - 1;
   data_.resize(static_cast<std::size_t>(capacity_ * dims_));
-  motion_.resize(static_cast<std::size_t>(capacity_));
 }
 
 void FeatureStore::Grow() {
   const std::int64_t new_cap = capacity_ * 2;
   std::vector<float> data(static_cast<std::size_t>(new_cap * dims_));
-  std::vector<double> motion(static_cast<std::size_t>(new_cap));
   for (FrameId id = begin_; id < end_; ++id) {
     const auto src = static_cast<std::size_t>(id & mask_);
     const auto dst = static_cast<std::size_t>(id & (new_cap - 1));
     std::copy_n(data_.data() + src * static_cast<std::size_t>(dims_), dims_,
                 data.data() + dst * static_cast<std::size_t>(dims_));
-    motion[dst] = motion_[src];
   }
   capacity_ = new_cap;
   mask_ = new_cap - 1;
   data_ = std::move(data);
-  motion_ = std::move(motion);
 }
 
-float* FeatureStore::Append(double cumulative_motion) {
+float* FeatureStore::Append() {
   if (window_ > 0 && end_ - begin_ >= window_) ++begin_;
   if (end_ - begin_ >= capacity_) Grow();
   const auto slot = static_cast<std::size_t>(end_ & mask_);
-  motion_[slot] = cumulative_motion;
   ++end_;
   return data_.data() + slot * static_cast<std::size_t>(dims_);
 }

@@ -11,26 +11,22 @@ namespace motif {
 
 // The timeline of weighted pose features by frame id, as a ring: with a window of W frames the
 // oldest frames are evicted and memory is fixed; with W = 0 it grows (amortised doubling).
-// Also keeps per frame the cumulative motion (sum of D between consecutive frames) so the
-// motion energy of any stored segment is O(1).
 class FeatureStore {
  public:
   FeatureStore(int dims, std::int64_t window_frames);
 
   // Appends frame end_id(); evicts the oldest when the window is full.
-  float* Append(double cumulative_motion);
+  float* Append();
   const float* Get(FrameId id) const {
     MOTIF_DCHECK(Contains(id), "frame not stored");
     return data_.data() + static_cast<std::size_t>(id & mask_) * static_cast<std::size_t>(dims_);
   }
-  void SetCumulativeMotion(FrameId id, double v) { motion_[static_cast<std::size_t>(id & mask_)] = v; }
-  double CumulativeMotion(FrameId id) const { return motion_[static_cast<std::size_t>(id & mask_)]; }
   bool Contains(FrameId id) const { return id >= begin_ && id < end_; }
   FrameId begin_id() const { return begin_; }
   FrameId end_id() const { return end_; }
   int dims() const { return dims_; }
   std::size_t memory_bytes() const {
-    return data_.capacity() * sizeof(float) + motion_.capacity() * sizeof(double);
+    return data_.capacity() * sizeof(float);
   }
 
  private:
@@ -43,7 +39,6 @@ class FeatureStore {
   FrameId begin_ = 0;
   FrameId end_ = 0;
   std::vector<float> data_;
-  std::vector<double> motion_;
 };
 
 }  // namespace motif
