@@ -15,6 +15,15 @@ FrameRing::FrameRing(std::size_t capacity, int joint_count) : joint_count_(joint
   for (RingFrame& s : slots_) s.rotations.resize(static_cast<std::size_t>(joint_count));
 }
 
+void CopyFrame(const LiveFrame& frame, SteadyTime arrival, RingFrame* out) {
+  MOTIF_CHECK(frame.rotations.size() == out->rotations.size(), "CopyFrame: frame has another joint count");
+  out->sender_t = frame.t;
+  out->sequence = frame.sequence;
+  out->root_position = frame.root_position;
+  std::copy(frame.rotations.begin(), frame.rotations.end(), out->rotations.begin());
+  out->arrival = arrival;
+}
+
 void FrameRing::Push(const LiveFrame& frame, SteadyTime arrival) {
   MOTIF_CHECK(static_cast<int>(frame.rotations.size()) == joint_count_,
               "FrameRing::Push: frame has another joint count");
@@ -26,15 +35,15 @@ void FrameRing::Push(const LiveFrame& frame, SteadyTime arrival) {
       --count_;
       ++dropped_;
     }
-    RingFrame& s = slots_[(head_ + count_) % slots_.size()];
-    s.sender_t = frame.t;
-    s.sequence = frame.sequence;
-    s.root_position = frame.root_position;
-    std::copy(frame.rotations.begin(), frame.rotations.end(), s.rotations.begin());
-    s.arrival = arrival;
+    CopyFrame(frame, arrival, &slots_[(head_ + count_) % slots_.size()]);
     ++count_;
   }
   cv_.notify_one();
+}
+
+bool FrameRing::WaitReady(std::chrono::nanoseconds timeout) {
+  std::unique_lock lock(mu_);
+  return cv_.wait_for(lock, timeout, [&] { return count_ > 0 || closed_; });
 }
 
 bool FrameRing::Pop(RingFrame* out, std::chrono::nanoseconds timeout) {

@@ -91,7 +91,11 @@ struct LiveRunner::Impl : FrameSink {
   mutable std::mutex decoder_stats_mu;
   DecoderStats decoder_stats;
 
-  // Detector thread state.
+  // Detector state, used by one thread at a time under detector_mu: the detector thread, or
+  // the receiver thread for an inline frame.
+  std::mutex detector_mu;
+  RingFrame inline_frame;
+  std::atomic<std::int64_t> inline_count{0};
   std::optional<Detector> detector;
   double fps = 0;
   bool fps_estimated = false;
@@ -125,10 +129,27 @@ struct LiveRunner::Impl : FrameSink {
   bool stopped = false;
 
   Impl(const Skeleton& s, const LiveRunnerOptions& o, std::vector<EventSink*> k)
-      : skeleton(s), options(o), sinks(std::move(k)), ring(o.ring_frames, s.joint_count()) {}
+      : skeleton(s), options(o), sinks(std::move(k)), ring(o.ring_frames, s.joint_count()) {
+    inline_frame.rotations.resize(static_cast<std::size_t>(s.joint_count()));
+  }
 
-  // FrameSink (receiver thread): frames completed by the decoder go into the ring.
-  void OnFrame(const LiveFrame& frame) override { ring.Push(frame, current_arrival); }
+  // FrameSink (receiver thread): frames completed by the decoder go into the ring, or run here
+  // when the receiver is caught up and the detector idle (see inline_when_idle). The ring is
+  // checked again under detector_mu: the detector thread pops only while holding it, so an
+  // empty ring then means every earlier frame is done, and stream order holds.
+  void OnFrame(const LiveFrame& frame) override {
+    if (options.inline_when_idle && ring.size() == 0 && !receiver->backlog() && detector_mu.try_lock()) {
+      std::unique_lock lock(detector_mu, std::adopt_lock);
+      if (ring.size() == 0) {
+        CopyFrame(frame, current_arrival, &inline_frame);
+        inline_count.fetch_add(1, std::memory_order_relaxed);
+        if (!failed) HandleFrame(inline_frame);
+        if (detector) PollRecluster(false);
+        return;
+      }
+    }
+    ring.Push(frame, current_arrival);
+  }
 
   void OnDatagram(std::span<const std::uint8_t> datagram, SteadyTime arrival) {
     current_arrival = arrival;
@@ -345,8 +366,14 @@ struct LiveRunner::Impl : FrameSink {
     f.rotations.resize(static_cast<std::size_t>(skeleton.joint_count()));
     events.reserve(64);
     while (true) {
-      const bool got = ring.Pop(&f, std::chrono::milliseconds(10));
-      if (got && !failed) HandleFrame(f);
+      ring.WaitReady(std::chrono::milliseconds(10));
+      std::lock_guard lock(detector_mu);
+      bool got = false;
+      while (ring.Pop(&f, std::chrono::nanoseconds(0))) {
+        got = true;
+        if (!failed) HandleFrame(f);
+        if (detector) PollRecluster(false);
+      }
       if (detector) PollRecluster(false);
       if (!got) {
         if (ring.closed()) break;
@@ -356,7 +383,8 @@ struct LiveRunner::Impl : FrameSink {
         }
       }
     }
-    // End of stream.
+    // End of stream (the receiver is stopped: nothing runs inline any more).
+    std::lock_guard detector_lock(detector_mu);
     if (failed) return;
     if (!detector) {
       if (probe.empty()) return;  // no frame ever came
@@ -464,7 +492,8 @@ LiveStats LiveRunner::stats() const {
     std::lock_guard lock(m.decoder_stats_mu);
     s.decoder = m.decoder_stats;
   }
-  s.frames_in = m.ring.pushed();
+  s.inline_frames = m.inline_count.load(std::memory_order_relaxed);
+  s.frames_in = m.ring.pushed() + s.inline_frames;
   s.dropped = m.ring.dropped();
   s.queued = static_cast<std::int64_t>(m.ring.size());
   return s;

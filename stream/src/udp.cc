@@ -185,6 +185,12 @@ std::string UdpReceiver::local_address() const {
   return ec ? std::string("?") : Show(e);
 }
 
+bool UdpReceiver::backlog() const {
+  boost::system::error_code ec;
+  const std::size_t n = impl_->socket.available(ec);
+  return !ec && n > 0;
+}
+
 UdpReceiverStats UdpReceiver::stats() const {
   UdpReceiverStats s;
   s.datagrams = impl_->datagrams.load(std::memory_order_relaxed);

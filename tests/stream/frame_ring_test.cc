@@ -47,6 +47,22 @@ TEST(FrameRing, CopiesByValueSoTheDecoderMayReuseItsBuffer) {
   EXPECT_EQ(out.rotations[0].w(), 1.0f);
 }
 
+TEST(FrameRing, WaitReadyReportsAQueuedFrameOrCloseWithoutTakingIt) {
+  FrameRing ring(4, 1);
+  std::vector<Eigen::Quaternionf> q(1);
+  EXPECT_FALSE(ring.WaitReady(milliseconds(1)));  // empty: times out
+  ring.Push(MakeFrame(7, &q), {});
+  EXPECT_TRUE(ring.WaitReady(milliseconds(0)));
+  EXPECT_EQ(ring.size(), 1u);  // still queued
+  RingFrame out;
+  ASSERT_TRUE(ring.Pop(&out, milliseconds(0)));
+  EXPECT_EQ(out.sequence, 7);
+  std::thread closer([&] { ring.Close(); });
+  EXPECT_TRUE(ring.WaitReady(milliseconds(5000)));  // woken by Close
+  closer.join();
+  EXPECT_FALSE(ring.Pop(&out, milliseconds(0)));
+}
+
 TEST(FrameRing, CloseWakesTheConsumerAndKeepsQueuedFrames) {
   FrameRing ring(8, 1);
   std::vector<Eigen::Quaternionf> q(1);

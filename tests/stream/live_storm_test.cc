@@ -71,11 +71,12 @@ struct Collector {
   }
 };
 
-std::unique_ptr<LiveRunner> StartVmcRunner(Collector* c) {
+std::unique_ptr<LiveRunner> StartVmcRunner(Collector* c, bool inline_when_idle = true) {
   LiveRunnerOptions o;
   o.detector = DefaultDetectorConfig(120);
   o.detector.warmup_s = 4;
   o.ring_frames = 8192;
+  o.inline_when_idle = inline_when_idle;
   auto r = LiveRunner::Create(VmcHumanoidSkeleton(), o, {&c->sink});
   MOTIF_CHECK(r.ok(), "runner");
   auto st = (*r)->ListenUdp(Endpoint{"127.0.0.1", 0}, MakeVmcDecoder());
@@ -164,6 +165,70 @@ TEST(LiveVmc, ReplayOverUdpFindsAnOnsetInTake2) {
   EXPECT_EQ(s.decoder.bad_packets, 0);
   EXPECT_EQ(s.fps, 120);  // from /VMC/Ext/T
   EXPECT_TRUE(c.OnsetInTake2());
+}
+
+bool SameEvent(const MotifEvent& a, const MotifEvent& b) {
+  return a.type == b.type && a.frame == b.frame && a.group == b.group && a.start == b.start &&
+         a.end == b.end && a.match_start == b.match_start && a.match_end == b.match_end &&
+         a.instance == b.instance && a.cycle == b.cycle && a.new_group == b.new_group;
+}
+
+// Sends both takes over UDP in bursts of `burst` frames: a burst's first frame alone, once the
+// runner has pushed every frame so far, then the rest at once. Burst 1 keeps the receiver caught
+// up at every datagram; in longer bursts the rest pile up in the socket and queue in the ring.
+Collector RunOverUdp(bool inline_when_idle, std::int64_t burst, LiveStats* stats) {
+  const std::vector<Clip> takes = Takes();
+  auto enc = VmcEncoder::Create(takes[0].skeleton);
+  MOTIF_CHECK(enc.ok(), "encoder");
+  Collector c;
+  auto runner = StartVmcRunner(&c, inline_when_idle);
+  auto tx = UdpSender::Open(Endpoint{"127.0.0.1", runner->local_port()});
+  MOTIF_CHECK(tx.ok(), "sender");
+  auto caught_up = [&](std::int64_t n) {  // received, and pushed unless the fps probe holds them
+    const LiveStats s = runner->stats();
+    return s.frames_in >= n && s.queued == 0 && (s.fps == 0 || s.frames == s.frames_in);
+  };
+  std::vector<std::uint8_t> d;
+  std::int64_t k = 0;
+  for (const Clip& clip : takes) {
+    for (std::size_t f = 0; f < clip.frame_count(); ++f, ++k) {
+      enc->EncodeFrame(clip, f, static_cast<double>(k) / 120, &d);
+      (*tx)->Send(d);
+      // Wait after a burst's first frame (sent alone) and after its last.
+      if (k % burst == 0 || (k + 1) % burst == 0) MOTIF_CHECK(WaitFor([&] { return caught_up(k + 1); }, 10s), "receiver stalled");
+    }
+  }
+  MOTIF_CHECK(WaitFor([&] { return caught_up(kTotal); }, 10s), "frames missing");
+  runner->Stop();
+  *stats = runner->stats();
+  return c;
+}
+
+// Frames run on the receiver thread when it is caught up, queued when not; the events are the
+// same either way and in stream order.
+TEST(LiveVmc, InlineAndQueuedFramesGiveTheSameEvents) {
+  LiveStats queued_stats, lockstep_stats, mixed_stats;
+  const Collector queued = RunOverUdp(/*inline_when_idle=*/false, 50, &queued_stats);
+  const Collector lockstep = RunOverUdp(true, 1, &lockstep_stats);
+  const Collector mixed = RunOverUdp(true, 50, &mixed_stats);
+  std::printf("inline frames: %lld lockstep, %lld mixed, of %lld\n", static_cast<long long>(lockstep_stats.inline_frames),
+              static_cast<long long>(mixed_stats.inline_frames), static_cast<long long>(kTotal));
+  for (const LiveStats* s : {&queued_stats, &lockstep_stats, &mixed_stats}) {
+    EXPECT_EQ(s->frames, kTotal);
+    EXPECT_EQ(s->dropped, 0);
+  }
+  EXPECT_EQ(queued_stats.inline_frames, 0);
+  // Lockstep: nearly every frame runs inline (the detector thread holds the detector for its
+  // periodic poll now and then). Mixed: a burst's first frame runs inline, most of the rest queue.
+  EXPECT_GT(lockstep_stats.inline_frames, kTotal / 2);
+  EXPECT_GT(mixed_stats.inline_frames, 0);
+  EXPECT_LT(mixed_stats.inline_frames, kTotal / 2);
+  ASSERT_FALSE(queued.events.empty());
+  EXPECT_TRUE(queued.OnsetInTake2());
+  for (const Collector* c : {&lockstep, &mixed}) {
+    ASSERT_EQ(c->events.size(), queued.events.size());
+    for (std::size_t i = 0; i < queued.events.size(); ++i) EXPECT_TRUE(SameEvent(c->events[i], queued.events[i])) << i;
+  }
 }
 
 TEST(LiveVmc, StormOfMalformedDatagramsIsCountedAndTheMotifStillFound) {

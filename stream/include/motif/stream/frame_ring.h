@@ -25,6 +25,10 @@ struct RingFrame {
   SteadyTime arrival{};        // when the datagram that completed the frame was received
 };
 
+// Copies a decoder's frame (views) into *out, whose rotations already hold the frame's joint
+// count (checked). No allocation.
+void CopyFrame(const LiveFrame& frame, SteadyTime arrival, RingFrame* out);
+
 // A bounded single-producer / single-consumer frame queue with preallocated slots: Push copies
 // into a slot (no allocation), Pop swaps the slot's storage with the caller's (O(1), no
 // allocation). When full, Push drops the OLDEST queued frame and counts it, so a producer
@@ -42,6 +46,9 @@ class FrameRing {
   // Consumer: waits up to `timeout` for a frame and moves it into *out (whose rotations get
   // joint_count entries the first time). False on timeout, or when closed and empty.
   bool Pop(RingFrame* out, std::chrono::nanoseconds timeout);
+  // Consumer: waits up to `timeout` until a frame is queued or the ring is closed; true if so.
+  // (Pop with a zero timeout then takes the frame: a consumer can take a lock in between.)
+  bool WaitReady(std::chrono::nanoseconds timeout);
   // Wakes a waiting consumer; later Pops return the frames still queued, then false at once.
   void Close();
 

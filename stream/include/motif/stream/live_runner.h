@@ -34,6 +34,11 @@ struct LiveRunnerOptions {
   std::size_t ring_frames = 4096;  // queued frames before the oldest are dropped
   std::int64_t max_frames = 0;     // done (see WaitDone) after this many frames; 0 = no limit
   double idle_exit_s = 0;          // done after this long without a frame, once one came
+  // UDP input: when the receiver is caught up (no datagram waiting in the socket, no frame
+  // queued) and the detector is idle, the receiver thread runs the frame itself instead of
+  // handing it to the detector thread. That saves a thread wake-up per frame, which is most of
+  // the event latency on a loaded machine. Under load frames still queue (and drop) as above.
+  bool inline_when_idle = true;
   // Test hook: runs on the re-clustering worker before each job (e.g. to hold it).
   std::function<void()> recluster_hook;
 };
@@ -48,7 +53,8 @@ struct LatencySummary {
 struct LiveStats {
   UdpReceiverStats udp;          // datagrams received (UDP input only)
   DecoderStats decoder;          // bad packets, ignored messages, gaps, ... (UDP input only)
-  std::int64_t frames_in = 0;    // frames queued into the ring
+  std::int64_t frames_in = 0;    // frames received (queued into the ring, or run inline)
+  std::int64_t inline_frames = 0;  // of those, frames run on the receiver thread (see above)
   std::int64_t dropped = 0;      // oldest queued frames dropped because the ring was full
   std::int64_t queued = 0;       // frames waiting now
   std::int64_t frames = 0;       // frames pushed into the detector
@@ -70,8 +76,10 @@ struct LiveStats {
 //   receiver thread (UDP, decoder) -> FrameRing (bounded, drop-oldest) -> detector thread
 //   (Detector::Push, event sinks) <-> re-clustering worker (PrepareRecluster on the detector
 //   thread, RunRecluster on the worker, ApplyRecluster back on the detector thread).
-// Frames never wait for a re-clustering; the socket reader never waits for the detector.
-// Sinks are called on the detector thread. Frames get stream time frame_id / fps.
+// Frames never wait for a re-clustering; the socket reader never waits for the detector (it
+// runs a frame itself only when caught up and the detector is idle: `inline_when_idle`).
+// Sinks are called by one thread at a time, in stream order: the detector thread, or the
+// receiver thread for inline frames. Frames get stream time frame_id / fps.
 class LiveRunner {
  public:
   // Checks the config (with fps or fallback_fps) and the skeleton's weights. Sinks are not

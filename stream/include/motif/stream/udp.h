@@ -59,6 +59,8 @@ class UdpReceiver {
   std::uint16_t local_port() const;
   std::string local_address() const;  // "127.0.0.1:40123", "[::1]:40123"
   UdpReceiverStats stats() const;     // thread-safe snapshot
+  // True when more datagrams wait in the socket. Call from the handler (the receive thread).
+  bool backlog() const;
 
  private:
   struct Impl;
