@@ -23,11 +23,17 @@ gtest_discover_tests(motif_alloc_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS co
 
 if(MOTIF_BUILD_STREAM)
   file(GLOB stream_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/stream/*_test.cc)
+  list(REMOVE_ITEM stream_test_sources ${CMAKE_CURRENT_SOURCE_DIR}/stream/live_alloc_test.cc)
   find_package(nlohmann_json 3 REQUIRED)
   add_executable(motif_stream_tests ${stream_test_sources})
   target_link_libraries(motif_stream_tests PRIVATE motif::stream motif_test_support
                         nlohmann_json::nlohmann_json GTest::gtest_main motif_warnings motif_sanitize)
   gtest_discover_tests(motif_stream_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS stream)
+  # Counts operator new, so it is a binary of its own (like motif_alloc_tests).
+  add_executable(motif_stream_alloc_tests stream/live_alloc_test.cc)
+  target_link_libraries(motif_stream_alloc_tests PRIVATE motif::stream motif_test_support GTest::gtest_main
+                        motif_warnings motif_sanitize)
+  gtest_discover_tests(motif_stream_alloc_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS stream)
 endif()
 
 if(MOTIF_BUILD_TOOLS)
