@@ -140,33 +140,6 @@ class Storm {
   std::int64_t n_ = 0;
 };
 
-TEST(LiveVmc, ReplayOverUdpFindsAnOnsetInTake2) {
-  const std::vector<Clip> takes = Takes();
-  auto enc = VmcEncoder::Create(takes[0].skeleton);
-  ASSERT_TRUE(enc.ok());
-  Collector c;
-  auto runner = StartVmcRunner(&c);
-  auto tx = UdpSender::Open(Endpoint{"127.0.0.1", runner->local_port()});
-  ASSERT_TRUE(tx.ok());
-  std::vector<std::uint8_t> d;
-  std::int64_t k = 0;
-  for (const Clip& clip : takes) {
-    for (std::size_t f = 0; f < clip.frame_count(); ++f, ++k) {
-      enc->EncodeFrame(clip, f, static_cast<double>(k) / 120, &d);
-      (*tx)->Send(d);
-      // Flow control instead of pacing: at most ~500 datagrams in flight in the kernel.
-      ASSERT_TRUE(WaitFor([&] { return runner->stats().udp.datagrams >= k + 1 - 500; }, 10s));
-    }
-  }
-  ASSERT_TRUE(WaitFor([&] { return runner->stats().frames_in >= kTotal; }, 10s));
-  runner->Stop();
-  const LiveStats s = runner->stats();
-  EXPECT_EQ(s.frames, kTotal);
-  EXPECT_EQ(s.decoder.bad_packets, 0);
-  EXPECT_EQ(s.fps, 120);  // from /VMC/Ext/T
-  EXPECT_TRUE(c.OnsetInTake2());
-}
-
 bool SameEvent(const MotifEvent& a, const MotifEvent& b) {
   return a.type == b.type && a.frame == b.frame && a.group == b.group && a.start == b.start &&
          a.end == b.end && a.match_start == b.match_start && a.match_end == b.match_end &&
@@ -229,6 +202,15 @@ TEST(LiveVmc, InlineAndQueuedFramesGiveTheSameEvents) {
     ASSERT_EQ(c->events.size(), queued.events.size());
     for (std::size_t i = 0; i < queued.events.size(); ++i) EXPECT_TRUE(SameEvent(c->events[i], queued.events[i])) << i;
   }
+}
+
+TEST(LiveVmc, ReplayOverUdpFindsAnOnsetInTake2) {
+  LiveStats s;
+  const Collector c = RunOverUdp(/*inline_when_idle=*/true, /*burst=*/50, &s);
+  EXPECT_EQ(s.frames, kTotal);
+  EXPECT_EQ(s.decoder.bad_packets, 0);
+  EXPECT_EQ(s.fps, 120);  // from /VMC/Ext/T
+  EXPECT_TRUE(c.OnsetInTake2());
 }
 
 TEST(LiveVmc, StormOfMalformedDatagramsIsCountedAndTheMotifStillFound) {
