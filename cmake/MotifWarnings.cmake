@@ -8,7 +8,15 @@ if(MOTIF_WERROR)
   target_compile_options(motif_warnings INTERFACE -Werror)
 endif()
 
+# libFuzzer builds (clang) instrument every project target for coverage, so the fuzzers see the
+# readers' branches, not only their own file's; the sanitizer runtime provides the hooks.
+if(MOTIF_BUILD_FUZZERS AND CMAKE_CXX_COMPILER_ID STREQUAL "Clang" AND NOT MOTIF_SANITIZE)
+  set(MOTIF_SANITIZE "address,undefined" CACHE STRING "Sanitizers, e.g. address,undefined" FORCE)
+endif()
 add_library(motif_sanitize INTERFACE)
+if(MOTIF_BUILD_FUZZERS AND CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  target_compile_options(motif_sanitize INTERFACE -fsanitize=fuzzer-no-link)
+endif()
 if(MOTIF_SANITIZE)
   target_compile_options(motif_sanitize INTERFACE -fsanitize=${MOTIF_SANITIZE}
                          -fno-omit-frame-pointer -fno-sanitize-recover=all)

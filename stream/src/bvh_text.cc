@@ -5,6 +5,7 @@
 #include <cmath>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <numbers>
 #include <string_view>
 #include <system_error>
@@ -19,10 +20,11 @@ constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 
 bool IsSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v'; }
 
+// A finite number that also fits a float (the root position is stored as float), as in files.
 bool ParseNumber(std::string_view tok, double* out) {
   const char* end = tok.data() + tok.size();
   const auto r = std::from_chars(tok.data(), end, *out);
-  return r.ec == std::errc() && r.ptr == end && std::isfinite(*out);
+  return r.ec == std::errc() && r.ptr == end && std::fabs(*out) <= static_cast<double>(std::numeric_limits<float>::max());
 }
 
 class BvhTextDecoder final : public FrameDecoder {

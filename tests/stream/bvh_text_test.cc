@@ -152,6 +152,7 @@ TEST_F(BvhTextDecoderTest, BadLinesAreCountedAndDropped) {
       "1 2 3 0 0 nan 0 0 0",               // NaN
       "1 2 3 0 0 inf 0 0 0",               // infinity
       "1 2 3 0 0 1e999 0 0 0",             // overflows a double
+      "1e300 2 3 0 0 0 0 0 0",             // a double, but not a float (found by fuzzing)
       "1 2 3 0 0 0 0 0 0 || 7",            // tokens after ||
       "0 Avatar 1 2 3 0 0 0 0 0",          // Axis prefix, one value short
       "a b 1 2 3 0 0 0 0 0 0",             // two names
