@@ -61,4 +61,8 @@ endif()
 
 install(TARGETS motif_core EXPORT motifTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(DIRECTORY include/motif DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+if(MOTIF_WITH_HNSWLIB)
+  install(DIRECTORY include/motif DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+else()  # the header of a backend that is not built would only give link errors
+  install(DIRECTORY include/motif DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} PATTERN hnsw_index.h EXCLUDE)
+endif()
