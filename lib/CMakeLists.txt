@@ -1,6 +1,7 @@
 # SPDX-License-Identifier: MIT
 add_library(motif_core
   src/check.cc
+  src/large_buffer.cc
   src/rotation.cc
   src/skeleton.cc
   src/features.cc

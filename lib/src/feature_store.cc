@@ -17,7 +17,7 @@ FeatureStore::FeatureStore(int dims, std::int64_t window_frames)
 
 void FeatureStore::Grow() {
   const std::int64_t new_cap = capacity_ * 2;
-  std::vector<float> data(static_cast<std::size_t>(new_cap * dims_));
+  LargeVector<float> data(static_cast<std::size_t>(new_cap * dims_));
   for (FrameId id = begin_; id < end_; ++id) {
     const auto src = static_cast<std::size_t>(id & mask_);
     const auto dst = static_cast<std::size_t>(id & (new_cap - 1));

@@ -8,6 +8,10 @@
 #include <limits>
 #include <random>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include "motif/motion/rotation.h"
 
 namespace motif {
@@ -217,27 +221,53 @@ void FeatureEncoder::Lift(std::span<const float> feature, std::span<float> out) 
 
 float PoseDistanceBounded(const float* a, const float* b, std::span<const float> weights_sq,
                           float limit) {
-  // Four joints at a time (the square roots vectorise), with the early exit between blocks.
+  // Four joints at a time, with the early exit between blocks. Every dot product is summed as
+  // (x0 y0 + x2 y2) + (x1 y1 + x3 y3) and every block as (s0 + s1) + (s2 + s3) on both paths, so
+  // the SIMD and the portable code give the same bits. A short last block counts absent joints
+  // as weight 0 (term 0).
   const std::size_t n = weights_sq.size();
   float d = 0;
+#if defined(__SSE2__)
+  const __m128 sign = _mm_set1_ps(-0.0f);
+  const __m128 zero = _mm_setzero_ps();
+  auto block = [&](__m128 p0, __m128 p1, __m128 p2, __m128 p3, __m128 w) {
+    // (p_j0 + p_j2, p_j1 + p_j3) per joint, then the two halves: four dot products.
+    const __m128 s01 = _mm_add_ps(_mm_unpacklo_ps(p0, p1), _mm_unpackhi_ps(p0, p1));
+    const __m128 s23 = _mm_add_ps(_mm_unpacklo_ps(p2, p3), _mm_unpackhi_ps(p2, p3));
+    const __m128 dot = _mm_add_ps(_mm_movelh_ps(s01, s23), _mm_movehl_ps(s23, s01));
+    const __m128 diff = _mm_sub_ps(w, _mm_andnot_ps(sign, dot));
+    const __m128 t = _mm_sqrt_ps(_mm_max_ps(zero, _mm_add_ps(diff, diff)));
+    // (t0 + t1) + (t2 + t3)
+    const __m128 h = _mm_add_ps(t, _mm_shuffle_ps(t, t, _MM_SHUFFLE(2, 3, 0, 1)));
+    return _mm_cvtss_f32(_mm_add_ss(h, _mm_movehl_ps(h, h)));
+  };
+  auto mul = [&](std::size_t j) { return _mm_mul_ps(_mm_loadu_ps(a + 4 * j), _mm_loadu_ps(b + 4 * j)); };
   std::size_t k = 0;
   for (; k + 4 <= n; k += 4) {
-    float t[4];
-    for (std::size_t j = 0; j < 4; ++j) {
-      const float* x = a + 4 * (k + j);
-      const float* y = b + 4 * (k + j);
-      const float dot = x[0] * y[0] + x[1] * y[1] + x[2] * y[2] + x[3] * y[3];
-      t[j] = std::max(0.0f, 2.0f * (weights_sq[k + j] - std::fabs(dot)));
-    }
-    d += (std::sqrt(t[0]) + std::sqrt(t[1])) + (std::sqrt(t[2]) + std::sqrt(t[3]));
+    d += block(mul(k), mul(k + 1), mul(k + 2), mul(k + 3), _mm_loadu_ps(weights_sq.data() + k));
     if (d > limit) return d;
   }
-  for (; k < n; ++k) {
-    const float* x = a + 4 * k;
-    const float* y = b + 4 * k;
-    const float dot = x[0] * y[0] + x[1] * y[1] + x[2] * y[2] + x[3] * y[3];
-    d += std::sqrt(std::max(0.0f, 2.0f * (weights_sq[k] - std::fabs(dot))));
+  if (k < n) {
+    const std::size_t m = n - k;
+    alignas(16) float w[4] = {0, 0, 0, 0};
+    for (std::size_t j = 0; j < m; ++j) w[j] = weights_sq[k + j];
+    d += block(mul(k), m > 1 ? mul(k + 1) : zero, m > 2 ? mul(k + 2) : zero, zero, _mm_load_ps(w));
   }
+#else
+  for (std::size_t k = 0; k < n; k += 4) {
+    const std::size_t m = std::min<std::size_t>(4, n - k);
+    float t[4] = {0, 0, 0, 0};
+    for (std::size_t j = 0; j < m; ++j) {
+      const float* x = a + 4 * (k + j);
+      const float* y = b + 4 * (k + j);
+      const float dot = (x[0] * y[0] + x[2] * y[2]) + (x[1] * y[1] + x[3] * y[3]);
+      const float diff = weights_sq[k + j] - std::fabs(dot);
+      t[j] = std::sqrt(std::max(0.0f, diff + diff));
+    }
+    d += (t[0] + t[1]) + (t[2] + t[3]);
+    if (d > limit) return d;
+  }
+#endif
   return d;
 }
 

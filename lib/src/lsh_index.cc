@@ -41,7 +41,7 @@ std::int64_t LshIndex::KeyMap::Find(std::uint64_t key) const {
 }
 
 void LshIndex::KeyMap::Grow() {
-  std::vector<Cell> old = std::move(cells);
+  LargeVector<Cell> old = std::move(cells);
   cells.assign(std::max<std::size_t>(64, old.size() * 2), Cell{});
   used = 0;
   for (const Cell& c : old) {
@@ -176,10 +176,10 @@ void LshIndex::Hash(const float* feature, bool with_bounds) {
 void LshIndex::GrowSlots() {
   const std::int64_t cap = std::max<std::int64_t>(1024, capacity_ * 2);
   const std::size_t tables = static_cast<std::size_t>(params_.tables);
-  std::vector<FrameId> ids(static_cast<std::size_t>(cap));
-  std::vector<std::uint32_t> sb(static_cast<std::size_t>(cap) * tables);
-  std::vector<std::uint32_t> stamps(static_cast<std::size_t>(cap), 0);
-  std::vector<float> feats(timeline_ != nullptr ? 0 : static_cast<std::size_t>(cap) * static_cast<std::size_t>(dims_));
+  LargeVector<FrameId> ids(static_cast<std::size_t>(cap));
+  LargeVector<std::uint32_t> sb(static_cast<std::size_t>(cap) * tables);
+  LargeVector<std::uint32_t> stamps(static_cast<std::size_t>(cap), 0);
+  LargeVector<float> feats(timeline_ != nullptr ? 0 : static_cast<std::size_t>(cap) * static_cast<std::size_t>(dims_));
   const std::int64_t new_mask = cap - 1;
   for (std::int64_t s = begin_; s < end_; ++s) {
     const std::size_t from = static_cast<std::size_t>(s & mask_);

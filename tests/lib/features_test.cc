@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <random>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -171,6 +172,46 @@ TEST_P(DistanceProperty, SymmetricZeroSignInvariantAndLiftBound) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Seeds, DistanceProperty, ::testing::Values(1, 2, 3, 4, 5));
+
+TEST(PoseDistance, MatchesTheDefinitionForEveryJointCount) {
+  // The kernel works on blocks of four joints; 1..13 joints cover full and short last blocks.
+  std::mt19937 rng(7);
+  std::normal_distribution<float> normal(0.f, 1.f);
+  std::uniform_real_distribution<float> weight(0.f, 2.f);
+  for (int joints = 1; joints <= 13; ++joints) {
+    for (int trial = 0; trial < 50; ++trial) {
+      std::vector<float> a(static_cast<std::size_t>(4 * joints)), b(a.size()), w2(static_cast<std::size_t>(joints));
+      double want = 0;
+      for (int k = 0; k < joints; ++k) {
+        const float w = trial % 5 == 0 && k % 3 == 0 ? 0.f : weight(rng);
+        w2[static_cast<std::size_t>(k)] = w * w;
+        float qa[4], qb[4], na = 0, nb = 0;
+        for (int c = 0; c < 4; ++c) {
+          qa[c] = normal(rng);
+          // Near neighbours as well as far poses: the square roots near 0 are the hard part.
+          qb[c] = trial % 2 == 0 ? qa[c] + 0.05f * normal(rng) : normal(rng);
+          na += qa[c] * qa[c];
+          nb += qb[c] * qb[c];
+        }
+        double plus = 0, minus = 0;
+        for (int c = 0; c < 4; ++c) {
+          const auto i = static_cast<std::size_t>(4 * k + c);
+          a[i] = w * qa[c] / std::sqrt(na);
+          b[i] = w * qb[c] / std::sqrt(nb);
+          minus += (static_cast<double>(a[i]) - b[i]) * (static_cast<double>(a[i]) - b[i]);
+          plus += (static_cast<double>(a[i]) + b[i]) * (static_cast<double>(a[i]) + b[i]);
+        }
+        want += std::sqrt(std::min(minus, plus));
+      }
+      const float got = PoseDistance(a.data(), b.data(), w2);
+      EXPECT_NEAR(got, want, 2e-3 * joints) << joints << " joints, trial " << trial;
+      EXPECT_EQ(got, PoseDistanceBounded(a.data(), b.data(), w2, got));
+      if (got > 0) {
+        EXPECT_GT(PoseDistanceBounded(a.data(), b.data(), w2, 0.5f * got), 0.5f * got);
+      }
+    }
+  }
+}
 
 TEST(FeatureEncoder, HeadingRemovalMakesFacingIrrelevant) {
   std::mt19937 rng(9);

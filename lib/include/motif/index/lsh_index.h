@@ -9,6 +9,7 @@
 #include "motif/index/neighbor_index.h"
 #include "motif/match/feature_store.h"
 #include "motif/motion/features.h"
+#include "motif/util/large_buffer.h"
 
 namespace motif {
 
@@ -67,7 +68,7 @@ class LshIndex final : public NeighborIndex {
       std::uint64_t key = 0;  // 0 = empty
       std::uint32_t value = 0;
     };
-    std::vector<Cell> cells;  // key and value side by side: one cache miss per lookup
+    LargeVector<Cell> cells;  // key and value side by side: one cache miss per lookup
     std::size_t used = 0;
     void Prefetch(std::uint64_t key) const {
       if (!cells.empty()) __builtin_prefetch(&cells[key & (cells.size() - 1)]);
@@ -123,17 +124,17 @@ class LshIndex final : public NeighborIndex {
   std::vector<float> offset_;   // projections_, uniform in [0, 1)
   std::vector<std::uint64_t> mult_;  // per projection: odd multiplier for the key
   std::vector<KeyMap> maps_;    // per table
-  std::vector<Bucket> buckets_;
+  LargeVector<Bucket> buckets_;
   std::vector<std::uint32_t> free_buckets_;
-  std::vector<Chunk> chunks_;
+  LargeVector<Chunk> chunks_;
   std::uint32_t free_chunk_ = kNone;  // free list through Chunk::next
 
   // Ring of inserted frames by slot number [begin_, end_): capacity a power of two.
   std::int64_t begin_ = 0, end_ = 0, capacity_ = 0, mask_ = 0;
-  std::vector<FrameId> ids_;
-  std::vector<std::uint32_t> slot_buckets_;  // capacity_ x tables
-  std::vector<float> features_;              // capacity_ x dims_ (no timeline only)
-  std::vector<std::uint32_t> stamps_;        // query generation that last saw the slot
+  LargeVector<FrameId> ids_;
+  LargeVector<std::uint32_t> slot_buckets_;  // capacity_ x tables
+  LargeVector<float> features_;              // capacity_ x dims_ (no timeline only)
+  LargeVector<std::uint32_t> stamps_;        // query generation that last saw the slot
   std::uint32_t stamp_ = 0;
 
   // Scratch (sized once).

@@ -6,6 +6,7 @@
 
 #include "motif/index/neighbor_index.h"
 #include "motif/util/check.h"
+#include "motif/util/large_buffer.h"
 
 namespace motif {
 
@@ -38,7 +39,7 @@ class FeatureStore {
   std::int64_t mask_ = 0;
   FrameId begin_ = 0;
   FrameId end_ = 0;
-  std::vector<float> data_;
+  LargeVector<float> data_;
 };
 
 }  // namespace motif
