@@ -130,14 +130,14 @@ LshIndex::LshIndex(const FeatureEncoder& encoder, float epsilon, const LshParams
 
 std::uint32_t LshIndex::NextStamp() {
   if (++stamp_ == 0) {  // wrapped: clear so no slot looks seen
-    std::fill(stamps_.begin(), stamps_.end(), 0);
+    for (SlotInfo& si : slots_) si.stamp = 0;
     stamp_ = 1;
   }
   return stamp_;
 }
 
 const float* LshIndex::Feature(std::int64_t slot) const {
-  if (timeline_ != nullptr) return timeline_->Get(ids_[static_cast<std::size_t>(slot & mask_)]);
+  if (timeline_ != nullptr) return timeline_->Get(slots_[static_cast<std::size_t>(slot & mask_)].id);
   return features_.data() + static_cast<std::size_t>(slot & mask_) * static_cast<std::size_t>(dims_);
 }
 
@@ -176,16 +176,14 @@ void LshIndex::Hash(const float* feature, bool with_bounds) {
 void LshIndex::GrowSlots() {
   const std::int64_t cap = std::max<std::int64_t>(1024, capacity_ * 2);
   const std::size_t tables = static_cast<std::size_t>(params_.tables);
-  LargeVector<FrameId> ids(static_cast<std::size_t>(cap));
+  LargeVector<SlotInfo> slots(static_cast<std::size_t>(cap));
   LargeVector<std::uint32_t> sb(static_cast<std::size_t>(cap) * tables);
-  LargeVector<std::uint32_t> stamps(static_cast<std::size_t>(cap), 0);
   LargeVector<float> feats(timeline_ != nullptr ? 0 : static_cast<std::size_t>(cap) * static_cast<std::size_t>(dims_));
   const std::int64_t new_mask = cap - 1;
   for (std::int64_t s = begin_; s < end_; ++s) {
     const std::size_t from = static_cast<std::size_t>(s & mask_);
     const std::size_t to = static_cast<std::size_t>(s & new_mask);
-    ids[to] = ids_[from];
-    stamps[to] = stamps_[from];
+    slots[to] = slots_[from];
     std::copy_n(slot_buckets_.begin() + static_cast<std::ptrdiff_t>(from * tables), tables,
                 sb.begin() + static_cast<std::ptrdiff_t>(to * tables));
     if (timeline_ == nullptr) {
@@ -194,9 +192,8 @@ void LshIndex::GrowSlots() {
                   feats.begin() + static_cast<std::ptrdiff_t>(to * d));
     }
   }
-  ids_ = std::move(ids);
+  slots_ = std::move(slots);
   slot_buckets_ = std::move(sb);
-  stamps_ = std::move(stamps);
   features_ = std::move(feats);
   capacity_ = cap;
   mask_ = new_mask;
@@ -264,7 +261,7 @@ std::uint64_t LshIndex::Digest(const float* feature) const {
 }
 
 void LshIndex::Insert(FrameId id, const float* feature) {
-  MOTIF_DCHECK(end_ == begin_ || ids_[static_cast<std::size_t>((end_ - 1) & mask_)] < id,
+  MOTIF_DCHECK(end_ == begin_ || slots_[static_cast<std::size_t>((end_ - 1) & mask_)].id < id,
                "ids must increase");
   // A stream frame is queried first and inserted E frames later: reuse its keys when cached.
   const std::uint64_t digest = Digest(feature);
@@ -288,7 +285,7 @@ void LshIndex::Insert(FrameId id, const float* feature) {
       if (found < 0) continue;
       ForEachNewest(buckets_[static_cast<std::size_t>(found)], [&](std::uint32_t s32) {
         const std::int64_t slot = SlotOf(s32);
-        std::uint32_t& seen = stamps_[static_cast<std::size_t>(slot & mask_)];
+        std::uint32_t& seen = slots_[static_cast<std::size_t>(slot & mask_)].stamp;
         if (seen == stamp) return true;
         seen = stamp;
         ++checks;
@@ -304,8 +301,7 @@ void LshIndex::Insert(FrameId id, const float* feature) {
   if (end_ - begin_ == capacity_) GrowSlots();
   const std::int64_t slot = end_++;
   const std::size_t phys = static_cast<std::size_t>(slot & mask_);
-  ids_[phys] = id;
-  stamps_[phys] = 0;
+  slots_[phys] = {id, 0};
   if (timeline_ == nullptr) {
     std::copy_n(feature, dims_, features_.begin() + static_cast<std::ptrdiff_t>(phys * static_cast<std::size_t>(dims_)));
   }
@@ -331,7 +327,7 @@ void LshIndex::Insert(FrameId id, const float* feature) {
 
 void LshIndex::EvictBefore(FrameId id) {
   const std::size_t tables = static_cast<std::size_t>(params_.tables);
-  while (begin_ < end_ && ids_[static_cast<std::size_t>(begin_ & mask_)] < id) {
+  while (begin_ < end_ && slots_[static_cast<std::size_t>(begin_ & mask_)].id < id) {
     const std::size_t phys = static_cast<std::size_t>(begin_ & mask_);
     for (std::size_t t = 0; t < tables; ++t) {
       const std::uint32_t b = slot_buckets_[phys * tables + t];
@@ -365,8 +361,7 @@ bool LshIndex::Scan(const Bucket& b, const float* feature, float radius, std::ui
     const int hi = c == b.last ? b.tail : kChunk;
     for (int i = lo; i < hi; ++i) {
       const std::size_t phys = static_cast<std::size_t>(SlotOf(ch.slots[i]) & mask_);
-      __builtin_prefetch(&stamps_[phys]);
-      __builtin_prefetch(&ids_[phys]);
+      __builtin_prefetch(&slots_[phys]);
     }
     for (int i = lo; i < hi; ++i) {
       const float* f = Feature(SlotOf(ch.slots[i]));
@@ -376,14 +371,14 @@ bool LshIndex::Scan(const Bucket& b, const float* feature, float radius, std::ui
     }
     for (int i = hi; i > lo; --i) {
       const std::int64_t slot = SlotOf(ch.slots[i - 1]);
-      std::uint32_t& seen = stamps_[static_cast<std::size_t>(slot & mask_)];
-      if (seen == stamp) continue;
-      seen = stamp;
+      SlotInfo& si = slots_[static_cast<std::size_t>(slot & mask_)];
+      if (si.stamp == stamp) continue;
+      si.stamp = stamp;
       if (st != nullptr) ++st->candidates;
       ++verified_in_query_;
       const float d = PoseDistanceBounded(feature, Feature(slot), weights_sq_, radius);
       if (d <= radius) {
-        found_.push_back({ids_[static_cast<std::size_t>(slot & mask_)], d});
+        found_.push_back({si.id, d});
         if (static_cast<int>(found_.size()) >= hit_cap_) return false;
       }
       if (verified_in_query_ >= params_.max_candidates) return false;
@@ -496,8 +491,8 @@ int LshIndex::Query(const float* feature, float radius, int run_gap, std::span<N
 }
 
 std::size_t LshIndex::memory_bytes() const {
-  std::size_t bytes = ids_.capacity() * sizeof(FrameId) + slot_buckets_.capacity() * sizeof(std::uint32_t) +
-                      features_.capacity() * sizeof(float) + stamps_.capacity() * sizeof(std::uint32_t) +
+  std::size_t bytes = slots_.capacity() * sizeof(SlotInfo) + slot_buckets_.capacity() * sizeof(std::uint32_t) +
+                      features_.capacity() * sizeof(float) +
                       proj_.capacity() * sizeof(float) + buckets_.capacity() * sizeof(Bucket) +
                       free_buckets_.capacity() * sizeof(std::uint32_t) + chunks_.capacity() * sizeof(Chunk);
   for (const KeyMap& m : maps_) bytes += m.cells.capacity() * sizeof(KeyMap::Cell);

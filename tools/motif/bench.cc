@@ -737,6 +737,7 @@ int RunBench(const BenchOptions& o) {
       b["neighbor_query_us"] = r.neighbor_recall ? nlohmann::ordered_json(r.neighbor_query_us) : nlohmann::ordered_json(nullptr);
       b["neighbor_violations"] = r.neighbor_violations;
       const double fr = static_cast<double>(std::max<std::int64_t>(1, r.stats.frames));
+      b["index_buckets_per_frame"] = static_cast<double>(r.stats.index.buckets) / fr;
       b["index_candidates_per_frame"] = static_cast<double>(r.stats.index.candidates) / fr;
       b["index_verified_per_frame"] = static_cast<double>(r.stats.index.verified) / fr;
       b["index_returned_per_frame"] = static_cast<double>(r.stats.index.returned) / fr;

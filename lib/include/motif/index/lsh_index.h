@@ -131,10 +131,15 @@ class LshIndex final : public NeighborIndex {
 
   // Ring of inserted frames by slot number [begin_, end_): capacity a power of two.
   std::int64_t begin_ = 0, end_ = 0, capacity_ = 0, mask_ = 0;
-  LargeVector<FrameId> ids_;
+  // A candidate's id and its stamp (the query generation that last saw it) side by side: one
+  // cache miss per candidate.
+  struct SlotInfo {
+    FrameId id;
+    std::uint32_t stamp;
+  };
+  LargeVector<SlotInfo> slots_;
   LargeVector<std::uint32_t> slot_buckets_;  // capacity_ x tables
   LargeVector<float> features_;              // capacity_ x dims_ (no timeline only)
-  LargeVector<std::uint32_t> stamps_;        // query generation that last saw the slot
   std::uint32_t stamp_ = 0;
 
   // Scratch (sized once).

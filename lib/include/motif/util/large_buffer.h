@@ -3,6 +3,7 @@
 
 #include <cstddef>
 #include <new>
+#include <utility>
 #include <vector>
 
 namespace motif {
@@ -26,6 +27,15 @@ struct LargeAllocator {
   LargeAllocator(const LargeAllocator<U>&) noexcept {}  // NOLINT: allocator conversion
   T* allocate(std::size_t n) { return static_cast<T*>(detail::AllocateLarge(n * sizeof(T))); }
   void deallocate(T* p, std::size_t n) noexcept { detail::FreeLarge(p, n * sizeof(T)); }
+  // Default-initialises: growing the timeline does not zero what it is about to overwrite.
+  template <typename U>
+  void construct(U* p) noexcept(noexcept(U())) {
+    ::new (static_cast<void*>(p)) U;
+  }
+  template <typename U, typename... Args>
+  void construct(U* p, Args&&... args) {
+    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+  }
   template <typename U>
   bool operator==(const LargeAllocator<U>&) const noexcept { return true; }
 };
