@@ -100,7 +100,7 @@ LshIndex::LshIndex(const FeatureEncoder& encoder, float epsilon, const LshParams
   if (params_.projections <= 0) params_.projections = lift_dims_ >= 80 ? 6 : 4;
   if (params_.bucket_width <= 0) params_.bucket_width = 0.7f;
   if (params_.probes < 0) params_.probes = 16;
-  if (params_.max_candidates <= 0) params_.max_candidates = 128;
+  if (params_.max_candidates <= 0) params_.max_candidates = 96;
   if (params_.redundancy == 0) params_.redundancy = 6;
   if (!(params_.redundancy_radius > 0)) params_.redundancy_radius = 0.5f;
   params_.projections = std::min(params_.projections, 16);  // 2k boundary bits fit a mask
@@ -280,6 +280,9 @@ void LshIndex::Insert(FrameId id, const float* feature) {
     int close = 0;
     int checks = 0;
     const int max_checks = 2 * params_.redundancy + 4;
+    for (int t = 0; t < params_.tables; ++t) {
+      maps_[static_cast<std::size_t>(t)].Prefetch(Mix(keys_[static_cast<std::size_t>(t)]));
+    }
     for (int t = 0; t < params_.tables && close < params_.redundancy && checks < max_checks; ++t) {
       const std::int64_t found = maps_[static_cast<std::size_t>(t)].Find(Mix(keys_[static_cast<std::size_t>(t)]));
       if (found < 0) continue;
