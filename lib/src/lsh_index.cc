@@ -123,6 +123,8 @@ LshIndex::LshIndex(const FeatureEncoder& encoder, float epsilon, const LshParams
   keys_.resize(static_cast<std::size_t>(params_.tables));
   bounds_.resize(static_cast<std::size_t>(2 * projections_));
   heap_.reserve(static_cast<std::size_t>(2 * params_.probes + 2 * params_.tables + 8));
+  probe_keys_.resize(static_cast<std::size_t>(std::max(0, params_.probes)));
+  probe_tables_.resize(probe_keys_.size());
   hit_cap_ = 0;
   cache_digest_.assign(kKeyCache, 0);
   cache_keys_.assign(kKeyCache * static_cast<std::size_t>(params_.tables), 0);
@@ -390,6 +392,55 @@ bool LshIndex::Scan(const Bucket& b, const float* feature, float radius, std::ui
   return true;
 }
 
+int LshIndex::MakeProbes() {
+  const int k = params_.projections;
+  heap_.clear();
+  auto cmp = [](const Perturbation& a, const Perturbation& b) { return a.score > b.score; };
+  if (params_.probes > 0) {
+    for (int t = 0; t < params_.tables; ++t) {
+      heap_.push_back({bounds_[static_cast<std::size_t>(2 * t * k)].score, t, 1u});
+      std::push_heap(heap_.begin(), heap_.end(), cmp);
+    }
+  }
+  int probed = 0;
+  while (probed < params_.probes && !heap_.empty()) {
+    std::pop_heap(heap_.begin(), heap_.end(), cmp);
+    const Perturbation p = heap_.back();
+    heap_.pop_back();
+    const Bound* bd = bounds_.data() + static_cast<std::size_t>(2 * p.table * k);
+    const int top = 31 - __builtin_clz(p.mask);
+    if (top + 1 < 2 * k && heap_.size() + 2 <= heap_.capacity()) {
+      const std::uint32_t shifted = (p.mask & ~(1u << top)) | (1u << (top + 1));
+      const std::uint32_t expanded = p.mask | (1u << (top + 1));
+      const float next = bd[top + 1].score;
+      heap_.push_back({p.score - bd[top].score + next, p.table, shifted});
+      std::push_heap(heap_.begin(), heap_.end(), cmp);
+      heap_.push_back({p.score + next, p.table, expanded});
+      std::push_heap(heap_.begin(), heap_.end(), cmp);
+    }
+    // Valid when no coordinate is moved both ways.
+    std::uint32_t coords = 0;
+    bool valid = true;
+    std::uint64_t key = keys_[static_cast<std::size_t>(p.table)];
+    for (std::uint32_t m = p.mask; m != 0; m &= m - 1) {
+      const Bound& b = bd[__builtin_ctz(m)];
+      const std::uint32_t bit = 1u << b.coord;
+      if (coords & bit) {
+        valid = false;
+        break;
+      }
+      coords |= bit;
+      key += static_cast<std::uint64_t>(static_cast<std::int64_t>(b.dir)) *
+             mult_[static_cast<std::size_t>(p.table * k + b.coord)];
+    }
+    if (!valid) continue;
+    probe_tables_[static_cast<std::size_t>(probed)] = p.table;
+    probe_keys_[static_cast<std::size_t>(probed)] = Mix(key);
+    ++probed;
+  }
+  return probed;
+}
+
 int LshIndex::Query(const float* feature, float radius, int run_gap, std::span<Neighbor> out,
                     QueryStats* stats) {
   found_.clear();
@@ -407,62 +458,27 @@ int LshIndex::Query(const float* feature, float radius, int run_gap, std::span<N
     std::copy_n(keys_.begin(), params_.tables,
                 cache_keys_.begin() + static_cast<std::ptrdiff_t>(line * static_cast<std::size_t>(params_.tables)));
     const std::uint32_t stamp = NextStamp();
-    bool go = true;
-    // The tables' cells are far apart in memory: start every load before the first scan.
+    // Multi-probe: neighbouring buckets in order of the query's distance to their boundaries,
+    // over all tables (Lv et al.: shift / expand over each table's sorted boundary list). The
+    // probe keys are made first so that their map cells (cache misses on a long stream) load
+    // while the base buckets are verified.
+    const int probes = MakeProbes();
     for (int t = 0; t < params_.tables; ++t) {
       maps_[static_cast<std::size_t>(t)].Prefetch(Mix(keys_[static_cast<std::size_t>(t)]));
     }
+    for (int i = 0; i < probes; ++i) {
+      maps_[static_cast<std::size_t>(probe_tables_[static_cast<std::size_t>(i)])].Prefetch(probe_keys_[static_cast<std::size_t>(i)]);
+    }
+    bool go = true;
     for (int t = 0; t < params_.tables && go; ++t) {
       const std::int64_t found = maps_[static_cast<std::size_t>(t)].Find(Mix(keys_[static_cast<std::size_t>(t)]));
       if (stats != nullptr) ++stats->buckets;
       if (found >= 0) go = Scan(buckets_[static_cast<std::size_t>(found)], feature, radius, stamp, stats);
     }
-    // Multi-probe: neighbouring buckets in order of the query's distance to their boundaries,
-    // over all tables (Lv et al.: shift / expand over each table's sorted boundary list).
-    const int k = params_.projections;
-    heap_.clear();
-    auto cmp = [](const Perturbation& a, const Perturbation& b) { return a.score > b.score; };
-    if (go && params_.probes > 0) {
-      for (int t = 0; t < params_.tables; ++t) {
-        heap_.push_back({bounds_[static_cast<std::size_t>(2 * t * k)].score, t, 1u});
-        std::push_heap(heap_.begin(), heap_.end(), cmp);
-      }
-    }
-    int probed = 0;
-    while (go && probed < params_.probes && !heap_.empty()) {
-      std::pop_heap(heap_.begin(), heap_.end(), cmp);
-      const Perturbation p = heap_.back();
-      heap_.pop_back();
-      const Bound* bd = bounds_.data() + static_cast<std::size_t>(2 * p.table * k);
-      const int top = 31 - __builtin_clz(p.mask);
-      if (top + 1 < 2 * k && heap_.size() + 2 <= heap_.capacity()) {
-        const std::uint32_t shifted = (p.mask & ~(1u << top)) | (1u << (top + 1));
-        const std::uint32_t expanded = p.mask | (1u << (top + 1));
-        const float next = bd[top + 1].score;
-        heap_.push_back({p.score - bd[top].score + next, p.table, shifted});
-        std::push_heap(heap_.begin(), heap_.end(), cmp);
-        heap_.push_back({p.score + next, p.table, expanded});
-        std::push_heap(heap_.begin(), heap_.end(), cmp);
-      }
-      // Valid when no coordinate is moved both ways.
-      std::uint32_t coords = 0;
-      bool valid = true;
-      std::uint64_t key = keys_[static_cast<std::size_t>(p.table)];
-      for (std::uint32_t m = p.mask; m != 0; m &= m - 1) {
-        const Bound& b = bd[__builtin_ctz(m)];
-        const std::uint32_t bit = 1u << b.coord;
-        if (coords & bit) {
-          valid = false;
-          break;
-        }
-        coords |= bit;
-        key += static_cast<std::uint64_t>(static_cast<std::int64_t>(b.dir)) *
-               mult_[static_cast<std::size_t>(p.table * k + b.coord)];
-      }
-      if (!valid) continue;
-      ++probed;
+    for (int i = 0; i < probes && go; ++i) {
       if (stats != nullptr) ++stats->buckets;
-      const std::int64_t found = maps_[static_cast<std::size_t>(p.table)].Find(Mix(key));
+      const std::int64_t found = maps_[static_cast<std::size_t>(probe_tables_[static_cast<std::size_t>(i)])].Find(
+          probe_keys_[static_cast<std::size_t>(i)]);
       if (found >= 0) go = Scan(buckets_[static_cast<std::size_t>(found)], feature, radius, stamp, stats);
     }
   }

@@ -97,6 +97,9 @@ class LshIndex final : public NeighborIndex {
   void ReleaseBucket(std::uint32_t b);
   // Verifies the live slots of bucket b (newest first); returns false once the query should stop.
   bool Scan(const Bucket& b, const float* feature, float radius, std::uint32_t stamp, QueryStats* st);
+  // The query's multi-probe buckets, best first, into probe_keys_ (map keys) and probe_tables_;
+  // returns how many.
+  int MakeProbes();
   // Calls f(slot number) for the bucket's entries, newest first, while f returns true.
   template <typename F>
   void ForEachNewest(const Bucket& b, F&& f) const {
@@ -152,6 +155,8 @@ class LshIndex final : public NeighborIndex {
   };
   std::vector<Bound> bounds_;  // tables x 2k, sorted per table
   std::vector<Perturbation> heap_;
+  std::vector<std::uint64_t> probe_keys_;
+  std::vector<int> probe_tables_;
   std::vector<Neighbor> found_;
   // Keys of recent query features by content digest (direct-mapped), reused at insertion.
   static constexpr std::size_t kKeyCache = 512;
