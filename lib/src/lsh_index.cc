@@ -41,7 +41,7 @@ std::int64_t LshIndex::KeyMap::Find(std::uint64_t key) const {
 }
 
 void LshIndex::KeyMap::Grow() {
-  std::vector<Cell> old = std::move(cells);
+  LargeVector<Cell> old = std::move(cells);
   cells.assign(std::max<std::size_t>(64, old.size() * 2), Cell{});
   used = 0;
   for (const Cell& c : old) {
@@ -100,7 +100,7 @@ LshIndex::LshIndex(const FeatureEncoder& encoder, float epsilon, const LshParams
   if (params_.projections <= 0) params_.projections = lift_dims_ >= 80 ? 6 : 4;
   if (params_.bucket_width <= 0) params_.bucket_width = 0.7f;
   if (params_.probes < 0) params_.probes = 16;
-  if (params_.max_candidates <= 0) params_.max_candidates = 128;
+  if (params_.max_candidates <= 0) params_.max_candidates = 96;
   if (params_.redundancy == 0) params_.redundancy = 6;
   if (!(params_.redundancy_radius > 0)) params_.redundancy_radius = 0.5f;
   params_.projections = std::min(params_.projections, 16);  // 2k boundary bits fit a mask
@@ -123,6 +123,8 @@ LshIndex::LshIndex(const FeatureEncoder& encoder, float epsilon, const LshParams
   keys_.resize(static_cast<std::size_t>(params_.tables));
   bounds_.resize(static_cast<std::size_t>(2 * projections_));
   heap_.reserve(static_cast<std::size_t>(2 * params_.probes + 2 * params_.tables + 8));
+  probe_keys_.resize(static_cast<std::size_t>(std::max(0, params_.probes)));
+  probe_tables_.resize(probe_keys_.size());
   hit_cap_ = 0;
   cache_digest_.assign(kKeyCache, 0);
   cache_keys_.assign(kKeyCache * static_cast<std::size_t>(params_.tables), 0);
@@ -130,14 +132,14 @@ LshIndex::LshIndex(const FeatureEncoder& encoder, float epsilon, const LshParams
 
 std::uint32_t LshIndex::NextStamp() {
   if (++stamp_ == 0) {  // wrapped: clear so no slot looks seen
-    std::fill(stamps_.begin(), stamps_.end(), 0);
+    for (SlotInfo& si : slots_) si.stamp = 0;
     stamp_ = 1;
   }
   return stamp_;
 }
 
 const float* LshIndex::Feature(std::int64_t slot) const {
-  if (timeline_ != nullptr) return timeline_->Get(ids_[static_cast<std::size_t>(slot & mask_)]);
+  if (timeline_ != nullptr) return timeline_->Get(slots_[static_cast<std::size_t>(slot & mask_)].id);
   return features_.data() + static_cast<std::size_t>(slot & mask_) * static_cast<std::size_t>(dims_);
 }
 
@@ -176,16 +178,14 @@ void LshIndex::Hash(const float* feature, bool with_bounds) {
 void LshIndex::GrowSlots() {
   const std::int64_t cap = std::max<std::int64_t>(1024, capacity_ * 2);
   const std::size_t tables = static_cast<std::size_t>(params_.tables);
-  std::vector<FrameId> ids(static_cast<std::size_t>(cap));
-  std::vector<std::uint32_t> sb(static_cast<std::size_t>(cap) * tables);
-  std::vector<std::uint32_t> stamps(static_cast<std::size_t>(cap), 0);
-  std::vector<float> feats(timeline_ != nullptr ? 0 : static_cast<std::size_t>(cap) * static_cast<std::size_t>(dims_));
+  LargeVector<SlotInfo> slots(static_cast<std::size_t>(cap));
+  LargeVector<std::uint32_t> sb(static_cast<std::size_t>(cap) * tables);
+  LargeVector<float> feats(timeline_ != nullptr ? 0 : static_cast<std::size_t>(cap) * static_cast<std::size_t>(dims_));
   const std::int64_t new_mask = cap - 1;
   for (std::int64_t s = begin_; s < end_; ++s) {
     const std::size_t from = static_cast<std::size_t>(s & mask_);
     const std::size_t to = static_cast<std::size_t>(s & new_mask);
-    ids[to] = ids_[from];
-    stamps[to] = stamps_[from];
+    slots[to] = slots_[from];
     std::copy_n(slot_buckets_.begin() + static_cast<std::ptrdiff_t>(from * tables), tables,
                 sb.begin() + static_cast<std::ptrdiff_t>(to * tables));
     if (timeline_ == nullptr) {
@@ -194,9 +194,8 @@ void LshIndex::GrowSlots() {
                   feats.begin() + static_cast<std::ptrdiff_t>(to * d));
     }
   }
-  ids_ = std::move(ids);
+  slots_ = std::move(slots);
   slot_buckets_ = std::move(sb);
-  stamps_ = std::move(stamps);
   features_ = std::move(feats);
   capacity_ = cap;
   mask_ = new_mask;
@@ -264,7 +263,7 @@ std::uint64_t LshIndex::Digest(const float* feature) const {
 }
 
 void LshIndex::Insert(FrameId id, const float* feature) {
-  MOTIF_DCHECK(end_ == begin_ || ids_[static_cast<std::size_t>((end_ - 1) & mask_)] < id,
+  MOTIF_DCHECK(end_ == begin_ || slots_[static_cast<std::size_t>((end_ - 1) & mask_)].id < id,
                "ids must increase");
   // A stream frame is queried first and inserted E frames later: reuse its keys when cached.
   const std::uint64_t digest = Digest(feature);
@@ -283,12 +282,15 @@ void LshIndex::Insert(FrameId id, const float* feature) {
     int close = 0;
     int checks = 0;
     const int max_checks = 2 * params_.redundancy + 4;
+    for (int t = 0; t < params_.tables; ++t) {
+      maps_[static_cast<std::size_t>(t)].Prefetch(Mix(keys_[static_cast<std::size_t>(t)]));
+    }
     for (int t = 0; t < params_.tables && close < params_.redundancy && checks < max_checks; ++t) {
       const std::int64_t found = maps_[static_cast<std::size_t>(t)].Find(Mix(keys_[static_cast<std::size_t>(t)]));
       if (found < 0) continue;
       ForEachNewest(buckets_[static_cast<std::size_t>(found)], [&](std::uint32_t s32) {
         const std::int64_t slot = SlotOf(s32);
-        std::uint32_t& seen = stamps_[static_cast<std::size_t>(slot & mask_)];
+        std::uint32_t& seen = slots_[static_cast<std::size_t>(slot & mask_)].stamp;
         if (seen == stamp) return true;
         seen = stamp;
         ++checks;
@@ -304,8 +306,7 @@ void LshIndex::Insert(FrameId id, const float* feature) {
   if (end_ - begin_ == capacity_) GrowSlots();
   const std::int64_t slot = end_++;
   const std::size_t phys = static_cast<std::size_t>(slot & mask_);
-  ids_[phys] = id;
-  stamps_[phys] = 0;
+  slots_[phys] = {id, 0};
   if (timeline_ == nullptr) {
     std::copy_n(feature, dims_, features_.begin() + static_cast<std::ptrdiff_t>(phys * static_cast<std::size_t>(dims_)));
   }
@@ -331,7 +332,7 @@ void LshIndex::Insert(FrameId id, const float* feature) {
 
 void LshIndex::EvictBefore(FrameId id) {
   const std::size_t tables = static_cast<std::size_t>(params_.tables);
-  while (begin_ < end_ && ids_[static_cast<std::size_t>(begin_ & mask_)] < id) {
+  while (begin_ < end_ && slots_[static_cast<std::size_t>(begin_ & mask_)].id < id) {
     const std::size_t phys = static_cast<std::size_t>(begin_ & mask_);
     for (std::size_t t = 0; t < tables; ++t) {
       const std::uint32_t b = slot_buckets_[phys * tables + t];
@@ -365,8 +366,7 @@ bool LshIndex::Scan(const Bucket& b, const float* feature, float radius, std::ui
     const int hi = c == b.last ? b.tail : kChunk;
     for (int i = lo; i < hi; ++i) {
       const std::size_t phys = static_cast<std::size_t>(SlotOf(ch.slots[i]) & mask_);
-      __builtin_prefetch(&stamps_[phys]);
-      __builtin_prefetch(&ids_[phys]);
+      __builtin_prefetch(&slots_[phys]);
     }
     for (int i = lo; i < hi; ++i) {
       const float* f = Feature(SlotOf(ch.slots[i]));
@@ -376,20 +376,69 @@ bool LshIndex::Scan(const Bucket& b, const float* feature, float radius, std::ui
     }
     for (int i = hi; i > lo; --i) {
       const std::int64_t slot = SlotOf(ch.slots[i - 1]);
-      std::uint32_t& seen = stamps_[static_cast<std::size_t>(slot & mask_)];
-      if (seen == stamp) continue;
-      seen = stamp;
+      SlotInfo& si = slots_[static_cast<std::size_t>(slot & mask_)];
+      if (si.stamp == stamp) continue;
+      si.stamp = stamp;
       if (st != nullptr) ++st->candidates;
       ++verified_in_query_;
       const float d = PoseDistanceBounded(feature, Feature(slot), weights_sq_, radius);
       if (d <= radius) {
-        found_.push_back({ids_[static_cast<std::size_t>(slot & mask_)], d});
+        found_.push_back({si.id, d});
         if (static_cast<int>(found_.size()) >= hit_cap_) return false;
       }
       if (verified_in_query_ >= params_.max_candidates) return false;
     }
   }
   return true;
+}
+
+int LshIndex::MakeProbes() {
+  const int k = params_.projections;
+  heap_.clear();
+  auto cmp = [](const Perturbation& a, const Perturbation& b) { return a.score > b.score; };
+  if (params_.probes > 0) {
+    for (int t = 0; t < params_.tables; ++t) {
+      heap_.push_back({bounds_[static_cast<std::size_t>(2 * t * k)].score, t, 1u});
+      std::push_heap(heap_.begin(), heap_.end(), cmp);
+    }
+  }
+  int probed = 0;
+  while (probed < params_.probes && !heap_.empty()) {
+    std::pop_heap(heap_.begin(), heap_.end(), cmp);
+    const Perturbation p = heap_.back();
+    heap_.pop_back();
+    const Bound* bd = bounds_.data() + static_cast<std::size_t>(2 * p.table * k);
+    const int top = 31 - __builtin_clz(p.mask);
+    if (top + 1 < 2 * k && heap_.size() + 2 <= heap_.capacity()) {
+      const std::uint32_t shifted = (p.mask & ~(1u << top)) | (1u << (top + 1));
+      const std::uint32_t expanded = p.mask | (1u << (top + 1));
+      const float next = bd[top + 1].score;
+      heap_.push_back({p.score - bd[top].score + next, p.table, shifted});
+      std::push_heap(heap_.begin(), heap_.end(), cmp);
+      heap_.push_back({p.score + next, p.table, expanded});
+      std::push_heap(heap_.begin(), heap_.end(), cmp);
+    }
+    // Valid when no coordinate is moved both ways.
+    std::uint32_t coords = 0;
+    bool valid = true;
+    std::uint64_t key = keys_[static_cast<std::size_t>(p.table)];
+    for (std::uint32_t m = p.mask; m != 0; m &= m - 1) {
+      const Bound& b = bd[__builtin_ctz(m)];
+      const std::uint32_t bit = 1u << b.coord;
+      if (coords & bit) {
+        valid = false;
+        break;
+      }
+      coords |= bit;
+      key += static_cast<std::uint64_t>(static_cast<std::int64_t>(b.dir)) *
+             mult_[static_cast<std::size_t>(p.table * k + b.coord)];
+    }
+    if (!valid) continue;
+    probe_tables_[static_cast<std::size_t>(probed)] = p.table;
+    probe_keys_[static_cast<std::size_t>(probed)] = Mix(key);
+    ++probed;
+  }
+  return probed;
 }
 
 int LshIndex::Query(const float* feature, float radius, int run_gap, std::span<Neighbor> out,
@@ -409,62 +458,27 @@ int LshIndex::Query(const float* feature, float radius, int run_gap, std::span<N
     std::copy_n(keys_.begin(), params_.tables,
                 cache_keys_.begin() + static_cast<std::ptrdiff_t>(line * static_cast<std::size_t>(params_.tables)));
     const std::uint32_t stamp = NextStamp();
-    bool go = true;
-    // The tables' cells are far apart in memory: start every load before the first scan.
+    // Multi-probe: neighbouring buckets in order of the query's distance to their boundaries,
+    // over all tables (Lv et al.: shift / expand over each table's sorted boundary list). The
+    // probe keys are made first so that their map cells (cache misses on a long stream) load
+    // while the base buckets are verified.
+    const int probes = MakeProbes();
     for (int t = 0; t < params_.tables; ++t) {
       maps_[static_cast<std::size_t>(t)].Prefetch(Mix(keys_[static_cast<std::size_t>(t)]));
     }
+    for (int i = 0; i < probes; ++i) {
+      maps_[static_cast<std::size_t>(probe_tables_[static_cast<std::size_t>(i)])].Prefetch(probe_keys_[static_cast<std::size_t>(i)]);
+    }
+    bool go = true;
     for (int t = 0; t < params_.tables && go; ++t) {
       const std::int64_t found = maps_[static_cast<std::size_t>(t)].Find(Mix(keys_[static_cast<std::size_t>(t)]));
       if (stats != nullptr) ++stats->buckets;
       if (found >= 0) go = Scan(buckets_[static_cast<std::size_t>(found)], feature, radius, stamp, stats);
     }
-    // Multi-probe: neighbouring buckets in order of the query's distance to their boundaries,
-    // over all tables (Lv et al.: shift / expand over each table's sorted boundary list).
-    const int k = params_.projections;
-    heap_.clear();
-    auto cmp = [](const Perturbation& a, const Perturbation& b) { return a.score > b.score; };
-    if (go && params_.probes > 0) {
-      for (int t = 0; t < params_.tables; ++t) {
-        heap_.push_back({bounds_[static_cast<std::size_t>(2 * t * k)].score, t, 1u});
-        std::push_heap(heap_.begin(), heap_.end(), cmp);
-      }
-    }
-    int probed = 0;
-    while (go && probed < params_.probes && !heap_.empty()) {
-      std::pop_heap(heap_.begin(), heap_.end(), cmp);
-      const Perturbation p = heap_.back();
-      heap_.pop_back();
-      const Bound* bd = bounds_.data() + static_cast<std::size_t>(2 * p.table * k);
-      const int top = 31 - __builtin_clz(p.mask);
-      if (top + 1 < 2 * k && heap_.size() + 2 <= heap_.capacity()) {
-        const std::uint32_t shifted = (p.mask & ~(1u << top)) | (1u << (top + 1));
-        const std::uint32_t expanded = p.mask | (1u << (top + 1));
-        const float next = bd[top + 1].score;
-        heap_.push_back({p.score - bd[top].score + next, p.table, shifted});
-        std::push_heap(heap_.begin(), heap_.end(), cmp);
-        heap_.push_back({p.score + next, p.table, expanded});
-        std::push_heap(heap_.begin(), heap_.end(), cmp);
-      }
-      // Valid when no coordinate is moved both ways.
-      std::uint32_t coords = 0;
-      bool valid = true;
-      std::uint64_t key = keys_[static_cast<std::size_t>(p.table)];
-      for (std::uint32_t m = p.mask; m != 0; m &= m - 1) {
-        const Bound& b = bd[__builtin_ctz(m)];
-        const std::uint32_t bit = 1u << b.coord;
-        if (coords & bit) {
-          valid = false;
-          break;
-        }
-        coords |= bit;
-        key += static_cast<std::uint64_t>(static_cast<std::int64_t>(b.dir)) *
-               mult_[static_cast<std::size_t>(p.table * k + b.coord)];
-      }
-      if (!valid) continue;
-      ++probed;
+    for (int i = 0; i < probes && go; ++i) {
       if (stats != nullptr) ++stats->buckets;
-      const std::int64_t found = maps_[static_cast<std::size_t>(p.table)].Find(Mix(key));
+      const std::int64_t found = maps_[static_cast<std::size_t>(probe_tables_[static_cast<std::size_t>(i)])].Find(
+          probe_keys_[static_cast<std::size_t>(i)]);
       if (found >= 0) go = Scan(buckets_[static_cast<std::size_t>(found)], feature, radius, stamp, stats);
     }
   }
@@ -496,8 +510,8 @@ int LshIndex::Query(const float* feature, float radius, int run_gap, std::span<N
 }
 
 std::size_t LshIndex::memory_bytes() const {
-  std::size_t bytes = ids_.capacity() * sizeof(FrameId) + slot_buckets_.capacity() * sizeof(std::uint32_t) +
-                      features_.capacity() * sizeof(float) + stamps_.capacity() * sizeof(std::uint32_t) +
+  std::size_t bytes = slots_.capacity() * sizeof(SlotInfo) + slot_buckets_.capacity() * sizeof(std::uint32_t) +
+                      features_.capacity() * sizeof(float) +
                       proj_.capacity() * sizeof(float) + buckets_.capacity() * sizeof(Bucket) +
                       free_buckets_.capacity() * sizeof(std::uint32_t) + chunks_.capacity() * sizeof(Chunk);
   for (const KeyMap& m : maps_) bytes += m.cells.capacity() * sizeof(KeyMap::Cell);

@@ -9,6 +9,7 @@
 #include "motif/index/neighbor_index.h"
 #include "motif/match/feature_store.h"
 #include "motif/motion/features.h"
+#include "motif/util/large_buffer.h"
 
 namespace motif {
 
@@ -67,7 +68,7 @@ class LshIndex final : public NeighborIndex {
       std::uint64_t key = 0;  // 0 = empty
       std::uint32_t value = 0;
     };
-    std::vector<Cell> cells;  // key and value side by side: one cache miss per lookup
+    LargeVector<Cell> cells;  // key and value side by side: one cache miss per lookup
     std::size_t used = 0;
     void Prefetch(std::uint64_t key) const {
       if (!cells.empty()) __builtin_prefetch(&cells[key & (cells.size() - 1)]);
@@ -96,6 +97,9 @@ class LshIndex final : public NeighborIndex {
   void ReleaseBucket(std::uint32_t b);
   // Verifies the live slots of bucket b (newest first); returns false once the query should stop.
   bool Scan(const Bucket& b, const float* feature, float radius, std::uint32_t stamp, QueryStats* st);
+  // The query's multi-probe buckets, best first, into probe_keys_ (map keys) and probe_tables_;
+  // returns how many.
+  int MakeProbes();
   // Calls f(slot number) for the bucket's entries, newest first, while f returns true.
   template <typename F>
   void ForEachNewest(const Bucket& b, F&& f) const {
@@ -123,17 +127,22 @@ class LshIndex final : public NeighborIndex {
   std::vector<float> offset_;   // projections_, uniform in [0, 1)
   std::vector<std::uint64_t> mult_;  // per projection: odd multiplier for the key
   std::vector<KeyMap> maps_;    // per table
-  std::vector<Bucket> buckets_;
+  LargeVector<Bucket> buckets_;
   std::vector<std::uint32_t> free_buckets_;
-  std::vector<Chunk> chunks_;
+  LargeVector<Chunk> chunks_;
   std::uint32_t free_chunk_ = kNone;  // free list through Chunk::next
 
   // Ring of inserted frames by slot number [begin_, end_): capacity a power of two.
   std::int64_t begin_ = 0, end_ = 0, capacity_ = 0, mask_ = 0;
-  std::vector<FrameId> ids_;
-  std::vector<std::uint32_t> slot_buckets_;  // capacity_ x tables
-  std::vector<float> features_;              // capacity_ x dims_ (no timeline only)
-  std::vector<std::uint32_t> stamps_;        // query generation that last saw the slot
+  // A candidate's id and its stamp (the query generation that last saw it) side by side: one
+  // cache miss per candidate.
+  struct SlotInfo {
+    FrameId id;
+    std::uint32_t stamp;
+  };
+  LargeVector<SlotInfo> slots_;
+  LargeVector<std::uint32_t> slot_buckets_;  // capacity_ x tables
+  LargeVector<float> features_;              // capacity_ x dims_ (no timeline only)
   std::uint32_t stamp_ = 0;
 
   // Scratch (sized once).
@@ -146,6 +155,8 @@ class LshIndex final : public NeighborIndex {
   };
   std::vector<Bound> bounds_;  // tables x 2k, sorted per table
   std::vector<Perturbation> heap_;
+  std::vector<std::uint64_t> probe_keys_;
+  std::vector<int> probe_tables_;
   std::vector<Neighbor> found_;
   // Keys of recent query features by content digest (direct-mapped), reused at insertion.
   static constexpr std::size_t kKeyCache = 512;
