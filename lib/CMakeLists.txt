@@ -11,11 +11,11 @@ add_library(motif_core
   src/lsh_index.cc
   src/feature_store.cc
   src/path_tracker.cc
-  src/instance_store.cc
+  src/alignment.cc
+  src/motif_sets.cc
   src/detector.cc
   src/miner.cc
   src/resample.cc
-  src/planted.cc
 )
 add_library(motif::core ALIAS motif_core)
 set_target_properties(motif_core PROPERTIES EXPORT_NAME core OUTPUT_NAME motif_core)

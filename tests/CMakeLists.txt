@@ -4,14 +4,14 @@ include(GoogleTest)
 
 add_library(motif_test_support STATIC support/test_data.cc)
 target_include_directories(motif_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(motif_test_support PUBLIC motif::core GTest::gtest PRIVATE motif_warnings)
+target_link_libraries(motif_test_support PUBLIC motif::core motif_eval GTest::gtest PRIVATE motif_warnings)
 target_compile_definitions(motif_test_support PRIVATE
   MOTIF_SHARED_DATA="${MOTIF_SHARED_DATA}"
   MOTIF_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 
 file(GLOB core_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/lib/*_test.cc)
 add_executable(motif_core_tests ${core_test_sources})
-target_link_libraries(motif_core_tests PRIVATE motif::core motif_test_support GTest::gtest_main
+target_link_libraries(motif_core_tests PRIVATE motif::core motif_eval motif_test_support GTest::gtest_main
                       motif_warnings motif_sanitize)
 gtest_discover_tests(motif_core_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS core)
 
@@ -22,7 +22,8 @@ target_link_libraries(motif_alloc_tests PRIVATE motif::core motif_test_support G
 gtest_discover_tests(motif_alloc_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS core)
 
 if(MOTIF_BUILD_STREAM)
-  file(GLOB stream_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/stream/*_test.cc)
+  file(GLOB stream_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/stream/*_test.cc
+       ${CMAKE_CURRENT_SOURCE_DIR}/eval/*_test.cc)
   list(REMOVE_ITEM stream_test_sources ${CMAKE_CURRENT_SOURCE_DIR}/stream/live_alloc_test.cc)
   find_package(nlohmann_json 3 REQUIRED)
   add_executable(motif_stream_tests ${stream_test_sources})

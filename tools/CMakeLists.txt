@@ -11,7 +11,7 @@ add_executable(motif
   motif/listen.cc
   motif/replay.cc
 )
-target_link_libraries(motif PRIVATE motif::core motif::stream CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(motif PRIVATE motif::core motif::stream motif_eval CLI11::CLI11 nlohmann_json::nlohmann_json)
 motif_private_flags(motif)
 # Default clips of `motif bench` (overridden by --data or the MOTIF_SHARED_DATA environment variable).
 target_compile_definitions(motif PRIVATE MOTIF_DEFAULT_SHARED_DATA="${MOTIF_SHARED_DATA}")

@@ -7,11 +7,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <unordered_map>
+#include <cstdio>
+#include <cstdlib>
 
-#include <Eigen/SparseCore>
-
-#include "motif/cluster/normalized_cut.h"
 #include "motif/index/index_factory.h"
 
 namespace motif {
@@ -20,6 +18,7 @@ const char* ToString(MotifEvent::Type type) {
   switch (type) {
     case MotifEvent::Type::kOnset: return "onset";
     case MotifEvent::Type::kInstance: return "instance";
+    case MotifEvent::Type::kRetracted: return "retract";
     case MotifEvent::Type::kGroupsUpdated: return "groups";
   }
   return "?";
@@ -60,11 +59,22 @@ Status DetectorConfig::Validate() const {
   }
   if (!(recluster_every_s >= 0)) return InvalidArgument("re-clustering interval must be >= 0 s");
   if (groups < 0 || groups > 10000) return InvalidArgument("groups must be in 0..10000 (0 = auto)");
-  if (max_groups < 1 || max_groups > 10000) return InvalidArgument("max groups must be in 1..10000");
+  if (!(occurrence_bound > 0 && occurrence_bound <= 16)) {
+    return InvalidArgument("occurrence bound must be in (0, 16] (units of eps)");
+  }
   if (!IndexAvailable(index)) {
     return InvalidArgument(std::string("index '") + ToString(index) + "' is not available in this build");
   }
   return Status::Ok();
+}
+
+MotifSetConfig MotifSetConfigOf(const DetectorConfig& c) {
+  MotifSetConfig m;
+  m.lambda = c.lambda_frames();
+  m.bound = static_cast<float>(c.occurrence_bound);
+  m.drop_static = c.drop_static;
+  m.static_fraction = c.static_fraction;
+  return m;
 }
 
 DetectorConfig DefaultDetectorConfig(double fps) {
@@ -89,8 +99,7 @@ struct Detector::State {
   FeatureStore store;
   std::unique_ptr<NeighborIndex> index;
   PathTracker tracker;
-  InstanceStore instances;
-  std::vector<MatchLink> links;
+  MotifSets sets;
   DetectorStats stats;
 
   int lambda = 60;
@@ -100,9 +109,10 @@ struct Detector::State {
   float continue_radius = 0;
   FrameId processed = 0;    // frames run through the pipeline
   FrameId next_insert = 0;  // next frame to enter the index
-  int next_group = 0;
   FrameId next_recluster = 0;
+  double last_time = 0;            // time of the newest frame pushed
   std::vector<double> held_times;  // times of frames held for the epsilon warm-up
+  std::vector<FrameId> held_breaks;  // discontinuities among the held frames
   std::vector<FrameId> column;
   std::vector<Neighbor> neighbors;
   std::vector<PathEvent> path_events;
@@ -112,13 +122,17 @@ struct Detector::State {
       : config(c),
         encoder(std::move(e)),
         store(encoder.dims(), c.window_frames() > 0 ? c.window_frames() + 1 : 0),
-        tracker(std::move(t)) {
+        tracker(std::move(t)),
+        sets(MotifSetConfigOf(c), encoder.dims(), encoder.weights_squared()) {
     lambda = c.lambda_frames();
     exclusion = c.exclusion_frames();
     window = c.window_frames();
     epsilon = static_cast<float>(c.epsilon);
     continue_radius = static_cast<float>(c.continue_factor) * epsilon;
-    if (epsilon > 0) CreateIndex();
+    if (epsilon > 0) {
+      CreateIndex();
+      sets.SetEpsilon(epsilon);
+    }
     column.reserve(static_cast<std::size_t>(2 * c.k + 2 * c.branching + 2));  // probes + seeds
     neighbors.resize(static_cast<std::size_t>(c.k));
     path_events.reserve(static_cast<std::size_t>(4 * c.k));
@@ -187,20 +201,19 @@ struct Detector::State {
     }
     a->primary = true;
     a->onsets = 1;
-    FrameId overlap = 0;
-    const InstanceId best = instances.BestOverlap(tr.j0, tr.j + 1, &overlap);
-    const Instance* in = instances.Get(best);
     MotifEvent e;
     e.type = MotifEvent::Type::kOnset;
     e.frame = t;
     e.t = time;
-    if (in != nullptr && in->group >= 0 && 2 * overlap >= tr.j + 1 - tr.j0) {
-      a->group = in->group;
-    } else {
-      a->group = next_group++;
+    a->group = sets.GroupOf(tr.j0, tr.j + 1);
+    if (a->group < 0) {
+      a->group = sets.ReserveGroup();
       e.new_group = true;
     }
     e.group = a->group;
+    // The onset's score: the segment so far against the earlier one it repeats.
+    e.distance = sets.PairDistance(store, tr.t0, t + 1, tr.j0, tr.j + 1, false);
+    e.score = std::clamp(1.0f - e.distance / sets.bound(), 0.0f, 1.0f);
     e.start = tr.t0;
     e.end = t + 1;
     e.match_start = tr.j0;
@@ -221,26 +234,6 @@ struct Detector::State {
     Announce(a, tr, t, time, events);
   }
 
-  void EmitInstance(FrameId start, FrameId end, FrameId m_start, FrameId m_end, int group,
-                    int cycle, FrameId t, double time, std::vector<MotifEvent>* events) {
-    bool merged = false;
-    const InstanceId id = instances.Add(start, end, group, &merged);
-    const Instance* in = instances.Get(id);
-    MotifEvent e;
-    e.type = MotifEvent::Type::kInstance;
-    e.frame = t;
-    e.t = time;
-    e.group = in->group;
-    e.start = in->start;
-    e.end = in->end;
-    e.match_start = m_start;
-    e.match_end = m_end;
-    e.instance = id;
-    e.cycle = cycle;
-    events->push_back(e);
-    if (!merged) ++stats.instances;
-  }
-
   void OnEnded(const PathTree& tr, FrameId t, double time, std::vector<MotifEvent>* events) {
     Announced* a = FindAnnounced(tr.id);
     if (a == nullptr) return;
@@ -250,29 +243,7 @@ struct Detector::State {
       ++stats.static_dropped;
       return;
     }
-    links.push_back(MatchLink{tr.t0, tr.t + 1, tr.j0, tr.j + 1, static_cast<float>(tr.t - tr.t0 + 1)});
-    const double lag = 0.5 * static_cast<double>((tr.t0 - tr.j0) + (tr.t - tr.j));
-    const FrameId length = tr.t - tr.t0 + 1;
-    if (lag > 0 && static_cast<double>(length) > lag && tr.j + 1 >= tr.t0) {
-      // Periodic: the matched and the current segment overlap; cut their union into cycles.
-      const FrameId span = tr.t + 1 - tr.j0;
-      const int n = std::max(2, static_cast<int>(std::lround(static_cast<double>(span) / lag)));
-      FrameId prev_start = tr.j0;
-      for (int c = 0; c < n; ++c) {
-        const FrameId s = tr.j0 + span * c / n;
-        const FrameId e = tr.j0 + span * (c + 1) / n;
-        if (IsStaticCycle(s, e)) continue;
-        EmitInstance(s, e, prev_start, s, entry.group, c + 1, t, time, events);
-        prev_start = s;
-      }
-    } else {
-      bool merged = false;
-      const InstanceId m = instances.Add(tr.j0, tr.j + 1, entry.group, &merged);
-      if (!merged) ++stats.instances;
-      const Instance* min = instances.Get(m);
-      const int group = min != nullptr && min->group >= 0 ? min->group : entry.group;
-      EmitInstance(tr.t0, tr.t + 1, tr.j0, tr.j + 1, group, 0, t, time, events);
-    }
+    sets.AddMatch(store, PathMatch{tr.t0, tr.t + 1, tr.j0, tr.j + 1}, entry.group, t, time, events);
     if (entry.primary) {
       // Hand periodic onsets over to the oldest tree still announced for the same move.
       for (auto& other : announced) {
@@ -286,10 +257,6 @@ struct Detector::State {
         break;
       }
     }
-  }
-
-  bool IsStaticCycle(FrameId s, FrameId e) const {
-    return config.drop_static && e - s >= 2 && store.Contains(s) && IsStatic(s, e - 1);
   }
 
   void PeriodicOnsets(FrameId t, double time, std::vector<MotifEvent>* events) {
@@ -320,6 +287,8 @@ struct Detector::State {
         e.end = t + 1;
         e.match_start = e.start - lag;
         e.match_end = tr->j + 1;
+        e.distance = sets.PairDistance(store, e.start, e.end, std::max(e.match_start, tr->j0), e.match_end, false);
+        e.score = std::clamp(1.0f - e.distance / sets.bound(), 0.0f, 1.0f);
         e.cycle = ++a.onsets;
         events->push_back(e);
         ++stats.onsets;
@@ -377,11 +346,7 @@ struct Detector::State {
     // Frames that left the window leave the index first (it may read them from the store).
     if (window > 0 && (t & 255) == 0) {
       index->EvictBefore(store.begin_id());
-      instances.EvictBefore(store.begin_id());
-      const FrameId keep = store.begin_id();
-      links.erase(std::remove_if(links.begin(), links.end(),
-                                 [keep](const MatchLink& l) { return l.a_end <= keep; }),
-                  links.end());
+      sets.EvictBefore(store.begin_id());
     } else if (window > 0) {
       index->EvictBefore(store.begin_id());
     }
@@ -427,6 +392,7 @@ struct Detector::State {
     stats.column_nodes += static_cast<std::int64_t>(column.size());
     tracker.Step(t, column, &path_events);
     HandlePathEvents(t, time, events);
+    sets.Advance(store, t, time, events);
     PeriodicOnsets(t, time, events);
     processed = t + 1;
   }
@@ -447,20 +413,29 @@ struct Detector::State {
     if (!(epsilon > 0)) epsilon = 1e-3f;  // identical frames only: match near-identity
     continue_radius = static_cast<float>(config.continue_factor) * epsilon;
     CreateIndex();
+    sets.SetEpsilon(epsilon);
   }
 
   void CatchUp(std::vector<MotifEvent>* events) {
     const FrameId first = store.end_id() - static_cast<FrameId>(held_times.size());
+    std::size_t next_break = 0;
     for (std::size_t i = 0; i < held_times.size(); ++i) {
-      Process(first + static_cast<FrameId>(i), held_times[i], events);
+      const FrameId f = first + static_cast<FrameId>(i);
+      if (next_break < held_breaks.size() && held_breaks[next_break] == f) {
+        EndPaths(f, i > 0 ? held_times[i - 1] : held_times[i], events);
+        ++next_break;
+      }
+      Process(f, held_times[i], events);
     }
     held_times.clear();
     held_times.shrink_to_fit();
+    held_breaks.clear();
   }
 
   void EndPaths(FrameId t, double time, std::vector<MotifEvent>* events) {
     tracker.EndAll(&path_events);
     HandlePathEvents(t, time, events);
+    sets.Flush(store, t, time, events);
     announced.clear();
   }
 };
@@ -491,6 +466,7 @@ void Detector::Push(const Frame& frame, std::vector<MotifEvent>* events) {
   float* x = s.store.Append();
   s.encoder.Encode(frame.rotations, std::span<float>(x, static_cast<std::size_t>(s.encoder.dims())));
   ++s.stats.frames;
+  s.last_time = frame.t;
   if (s.epsilon <= 0) {
     s.held_times.push_back(frame.t);
     if (static_cast<double>(s.held_times.size()) >= s.config.warmup_s * s.config.fps) {
@@ -510,9 +486,14 @@ void Detector::Push(const Frame& frame, std::vector<MotifEvent>* events) {
 
 void Detector::Break(std::vector<MotifEvent>* events) {
   State& s = *s_;
-  if (s.epsilon <= 0) return;  // nothing processed yet; the held frames stay one stream
-  const FrameId t = s.processed;
-  s.EndPaths(t, 0, events);
+  const FrameId next = s.store.end_id();
+  s.sets.AddBreak(next);
+  if (s.epsilon <= 0) {
+    // Still warming up: the held frames are processed later, with the break in place.
+    if (!s.held_times.empty()) s.held_breaks.push_back(next);
+    return;
+  }
+  s.EndPaths(s.processed > 0 ? s.processed - 1 : 0, s.last_time, events);
 }
 
 void Detector::Finish(std::vector<MotifEvent>* events) {
@@ -526,96 +507,51 @@ void Detector::Finish(std::vector<MotifEvent>* events) {
       s.held_times.clear();
     }
   }
-  s.EndPaths(s.processed, 0, events);
+  s.EndPaths(s.processed > 0 ? s.processed - 1 : 0, s.last_time, events);
 }
 
 struct ReclusterJob {
-  std::vector<InstanceId> ids;
-  std::vector<int> old_groups;
-  Eigen::SparseMatrix<double> w;
-  NcutOptions options;
-  NcutResult result;
-  bool done = false;
+  MotifSets::MergePlan plan;
+  std::vector<float> weights_sq;
+  float epsilon = 0;
+  float bound = 0;
+  int samples = 0;
 };
 
 void ReclusterJobDeleter::operator()(ReclusterJob* job) const { delete job; }
 
 ReclusterJobPtr Detector::PrepareRecluster() const {
   const State& s = *s_;
-  const std::vector<Instance> all = s.instances.All();
-  if (all.size() < 2) return nullptr;
+  if (!(s.epsilon > 0)) return nullptr;
   ReclusterJobPtr job(new ReclusterJob);
-  std::unordered_map<InstanceId, int> row;
-  row.reserve(all.size());
-  job->ids.reserve(all.size());
-  job->old_groups.reserve(all.size());
-  for (std::size_t i = 0; i < all.size(); ++i) {
-    row[all[i].id] = static_cast<int>(i);
-    job->ids.push_back(all[i].id);
-    job->old_groups.push_back(all[i].group);
-  }
-  // Similarity = trellis matches between two instances' frames, along the paths that link them.
-  std::vector<Eigen::Triplet<double>> triplets;
-  std::vector<std::pair<int, double>> a_side, m_side;
-  for (const MatchLink& l : s.links) {
-    a_side.clear();
-    m_side.clear();
-    const double la = static_cast<double>(l.a_end - l.a_start);
-    const double lm = static_cast<double>(l.m_end - l.m_start);
-    s.instances.ForEachOverlapping(l.a_start, l.a_end, [&](const Instance& in) {
-      const auto ov = std::min(l.a_end, in.end) - std::max(l.a_start, in.start);
-      a_side.emplace_back(row[in.id], static_cast<double>(ov) / la);
-    });
-    s.instances.ForEachOverlapping(l.m_start, l.m_end, [&](const Instance& in) {
-      const auto ov = std::min(l.m_end, in.end) - std::max(l.m_start, in.start);
-      m_side.emplace_back(row[in.id], static_cast<double>(ov) / lm);
-    });
-    for (const auto& [x, fx] : a_side) {
-      for (const auto& [y, fy] : m_side) {
-        if (x == y) continue;
-        const double w = l.matches * fx * fy;
-        triplets.emplace_back(x, y, w);
-        triplets.emplace_back(y, x, w);
-      }
-    }
-  }
-  const int n = static_cast<int>(all.size());
-  job->w.resize(n, n);
-  job->w.setFromTriplets(triplets.begin(), triplets.end());
-  job->options.groups = s.config.groups;
-  job->options.max_groups = s.config.max_groups;
-  job->options.seed = s.config.seed;
+  job->plan = s.sets.PlanMerges();
+  job->weights_sq = s.encoder.weights_squared();
+  job->epsilon = s.epsilon;
+  job->bound = static_cast<float>(s.config.occurrence_bound);
+  job->samples = MotifSetConfigOf(s.config).max_samples;
   return job;
 }
 
 void Detector::RunRecluster(ReclusterJob* job) {
-  job->result = NormalizedCut(job->w, job->options);
-  job->done = true;
+  MotifSets::ScorePlan(&job->plan, job->weights_sq, job->epsilon, job->bound, job->samples);
 }
 
 void Detector::ApplyRecluster(const ReclusterJob& job, std::vector<MotifEvent>* events) {
   State& s = *s_;
-  MOTIF_CHECK(job.done, "ApplyRecluster needs a job that has run");
-  // Instances evicted since the job was prepared are skipped; instances added since keep the
-  // group they joined online (they are in the next job).
-  const std::vector<int> ids = InheritIds(job.old_groups, job.result.labels, &s.next_group);
-  int changed = 0;
-  for (std::size_t i = 0; i < job.ids.size(); ++i) {
-    const Instance* in = s.instances.Get(job.ids[i]);
-    if (in == nullptr || in->group == ids[i]) continue;
-    ++changed;
-    s.instances.SetGroup(job.ids[i], ids[i]);
-  }
+  MOTIF_CHECK(job.plan.scored, "ApplyRecluster needs a job that has run");
+  std::vector<MotifEvent> local;
+  std::vector<MotifEvent>* out = events != nullptr ? events : &local;
+  const FrameId frame = s.processed > 0 ? s.processed - 1 : 0;
+  const int changed = s.sets.ApplyPlan(job.plan, s.store, frame, s.last_time, out);
   ++s.stats.reclusterings;
-  s.stats.groups = job.result.groups;
-  if (events != nullptr) {
-    MotifEvent e;
-    e.type = MotifEvent::Type::kGroupsUpdated;
-    e.frame = s.processed > 0 ? s.processed - 1 : 0;
-    e.group = job.result.groups;
-    e.changed = changed;
-    events->push_back(e);
-  }
+  s.stats.groups = static_cast<int>(s.sets.group_ids().size());
+  MotifEvent e;
+  e.type = MotifEvent::Type::kGroupsUpdated;
+  e.frame = frame;
+  e.t = s.last_time;
+  e.group = s.stats.groups;
+  e.changed = changed;
+  out->push_back(e);
 }
 
 void Detector::Recluster(std::vector<MotifEvent>* events) {
@@ -625,19 +561,23 @@ void Detector::Recluster(std::vector<MotifEvent>* events) {
   ApplyRecluster(*job, events);
 }
 
-std::vector<Instance> Detector::instances() const { return s_->instances.All(); }
+std::vector<Instance> Detector::instances() const { return s_->sets.instances(); }
+const MotifSets& Detector::motif_sets() const { return s_->sets; }
 
-const DetectorStats& Detector::stats() const {
-  State& s = *s_;
+DetectorStats Detector::stats() const {
+  const State& s = *s_;
+  DetectorStats st = s.stats;
+  st.instances = s.sets.created();
+  st.static_dropped += s.sets.static_dropped();
+  st.groups = static_cast<int>(s.sets.group_ids().size());
   // Everything that grows with the stream or is sized by K: features, index, trellis (tracker
-  // and per-frame scratch), instances with their links, and frames held for the warm-up.
-  s.stats.memory_bytes =
+  // and per-frame scratch), motif sets, and frames held for the warm-up.
+  st.memory_bytes =
       s.store.memory_bytes() + (s.index ? s.index->memory_bytes() : 0) + s.tracker.memory_bytes() +
-      s.instances.memory_bytes() + s.links.capacity() * sizeof(MatchLink) +
-      s.column.capacity() * sizeof(FrameId) + s.neighbors.capacity() * sizeof(Neighbor) +
+      s.sets.memory_bytes() + s.column.capacity() * sizeof(FrameId) + s.neighbors.capacity() * sizeof(Neighbor) +
       s.path_events.capacity() * sizeof(PathEvent) + s.announced.capacity() * sizeof(State::Announced) +
       s.held_times.capacity() * sizeof(double);
-  return s.stats;
+  return st;
 }
 
 const DetectorConfig& Detector::config() const { return s_->config; }

@@ -97,7 +97,8 @@ Result<MineResult> Mine(std::span<const Clip> clips, DetectorConfig config,
   }
   result.epsilon = det->epsilon();
 
-  // Place instances in their inputs.
+  // Place occurrences in their inputs.
+  const MotifSets& sets = det->motif_sets();
   std::map<int, MinedGroup> groups;
   for (const Instance& in : det->instances()) {
     if (in.group < 0) continue;
@@ -106,6 +107,7 @@ Result<MineResult> Mine(std::span<const Clip> clips, DetectorConfig config,
     const FrameId base = result.first_frames[static_cast<std::size_t>(input)];
     const FrameId limit = base + result.input_frames[static_cast<std::size_t>(input)];
     MinedInstance m;
+    m.id = in.id;
     m.input = input;
     m.global_start = in.start;
     m.global_end = std::min(in.end, limit);
@@ -113,19 +115,31 @@ Result<MineResult> Mine(std::span<const Clip> clips, DetectorConfig config,
     m.end = m.global_end - base;
     m.start_s = static_cast<double>(m.start) / config.fps;
     m.end_s = static_cast<double>(m.end) / config.fps;
+    m.distance = in.distance;
+    m.score = in.score;
     MinedGroup& grp = groups[in.group];
     grp.id = in.group;
     grp.total_s += m.end_s - m.start_s;
     grp.instances.push_back(m);
   }
   for (auto& [id, grp] : groups) {
-    if (grp.instances.size() >= 2) result.groups.push_back(std::move(grp));
+    if (grp.instances.size() < 2) continue;
+    const MotifGroup* motif = sets.group(id);
+    grp.duration_s = motif != nullptr ? static_cast<double>(motif->length()) / config.fps : 0.0;
+    grp.exemplar = motif != nullptr && sets.Get(motif->exemplar) != nullptr ? motif->exemplar : -1;
+    double sum = 0;
+    for (const MinedInstance& m : grp.instances) sum += m.score;
+    grp.mean_score = sum / static_cast<double>(grp.instances.size());
+    grp.significance = static_cast<double>(grp.instances.size() - 1) * grp.duration_s * grp.mean_score;
+    result.groups.push_back(std::move(grp));
   }
   std::sort(result.groups.begin(), result.groups.end(), [](const MinedGroup& a, const MinedGroup& b) {
-    if (a.instances.size() != b.instances.size()) return a.instances.size() > b.instances.size();
-    if (a.total_s != b.total_s) return a.total_s > b.total_s;
+    if (a.significance != b.significance) return a.significance > b.significance;
     return a.id < b.id;
   });
+  if (config.groups > 0 && result.groups.size() > static_cast<std::size_t>(config.groups)) {
+    result.groups.resize(static_cast<std::size_t>(config.groups));
+  }
   for (std::size_t i = 0; i < result.groups.size(); ++i) result.groups[i].rank = static_cast<int>(i) + 1;
   return result;
 }

@@ -40,14 +40,14 @@ void Key(const char* key, std::string* out) {
 
 }  // namespace
 
-void AppendEventJson(const MotifEvent& e, double fps, std::string* out) {
+void AppendEventJson(const MotifEvent& e, [[maybe_unused]] double fps, std::string* out) {
   out->append("{\"type\":\"");
   out->append(ToString(e.type));
   out->push_back('"');
   Key("frame", out);
   AppendInt(e.frame, out);
   Key("t", out);
-  AppendDouble(static_cast<double>(e.frame) / fps, out);
+  AppendDouble(e.t, out);
   Key("group", out);
   AppendInt(e.group, out);
   if (e.type == MotifEvent::Type::kGroupsUpdated) {
@@ -66,12 +66,18 @@ void AppendEventJson(const MotifEvent& e, double fps, std::string* out) {
   AppendInt(e.match_start, out);
   Key("match_end", out);
   AppendInt(e.match_end, out);
-  if (e.type == MotifEvent::Type::kInstance) {
+  if (e.type == MotifEvent::Type::kInstance || e.type == MotifEvent::Type::kRetracted) {
     Key("instance", out);
     AppendInt(e.instance, out);
   }
   Key("cycle", out);
   AppendInt(e.cycle, out);
+  if (e.type != MotifEvent::Type::kRetracted) {
+    Key("score", out);
+    AppendDouble(static_cast<double>(e.score), out);
+    Key("distance", out);
+    AppendDouble(static_cast<double>(e.distance), out);
+  }
   if (e.type == MotifEvent::Type::kOnset) {
     Key("new_group", out);
     out->append(e.new_group ? "true" : "false");

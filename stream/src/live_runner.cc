@@ -197,6 +197,8 @@ struct LiveRunner::Impl : FrameSink {
         case MotifEvent::Type::kInstance:
           ++instances;
           break;
+        case MotifEvent::Type::kRetracted:
+          break;
         case MotifEvent::Type::kGroupsUpdated:
           ++updates;
           groups_set = e.group;

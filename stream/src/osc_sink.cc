@@ -24,7 +24,8 @@ OscSink::OscSink(std::unique_ptr<UdpSender> sender, std::string prefix)
     : sender_(std::move(sender)),
       onset_address_(prefix + "/onset"),
       instance_address_(prefix + "/instance"),
-      groups_address_(prefix + "/groups") {
+      groups_address_(prefix + "/groups"),
+      retract_address_(prefix + "/retract") {
   packet_.reserve(256);
   label_.reserve(32);
   group_onsets_.reserve(64);
@@ -36,6 +37,7 @@ std::int64_t OscSink::send_errors() const { return sender_->errors(); }
 
 void OscSink::OnEvent(const MotifEvent& e, double fps) {
   const auto sec = [fps](FrameId f) { return static_cast<float>(static_cast<double>(f) / fps); };
+  const float t = static_cast<float>(e.t);
   const auto i32 = [](std::int64_t v) { return static_cast<std::int32_t>(v); };
   label_.assign("motif-");
   char num[16];
@@ -54,8 +56,8 @@ void OscSink::OnEvent(const MotifEvent& e, double fps) {
       w.BeginMessage(onset_address_)
           .Int(e.group)
           .String(label_)
-          .Float(1.0f)
-          .Float(sec(e.frame))
+          .Float(e.score)
+          .Float(t)
           .Float(sec(e.match_end - e.match_start))
           .Int(occurrences)
           .Int(i32(e.frame))
@@ -68,7 +70,7 @@ void OscSink::OnEvent(const MotifEvent& e, double fps) {
       w.BeginMessage(instance_address_)
           .Int(e.group)
           .String(label_)
-          .Float(sec(e.frame))
+          .Float(t)
           .Float(sec(e.start))
           .Float(sec(e.end))
           .Float(sec(e.match_start))
@@ -76,10 +78,15 @@ void OscSink::OnEvent(const MotifEvent& e, double fps) {
           .Int(i32(e.instance))
           .Int(e.cycle)
           .Int(i32(e.frame))
+          .Float(e.score)
+          .Float(e.distance)
           .EndMessage();
       break;
+    case MotifEvent::Type::kRetracted:
+      w.BeginMessage(retract_address_).Int(e.group).Int(i32(e.instance)).Float(t).Int(i32(e.frame)).EndMessage();
+      break;
     case MotifEvent::Type::kGroupsUpdated:
-      w.BeginMessage(groups_address_).Int(e.group).Float(sec(e.frame)).Int(e.changed).Int(i32(e.frame)).EndMessage();
+      w.BeginMessage(groups_address_).Int(e.group).Float(t).Int(e.changed).Int(i32(e.frame)).EndMessage();
       break;
   }
   if (sender_->Send(packet_)) ++sent_;

@@ -223,7 +223,7 @@ TEST(DetectorConfig, ValidityTable) {
       {"warmup", [](DetectorConfig& c) { c.warmup_s = 0; }},
       {"window", [](DetectorConfig& c) { c.window_s = 0.1; }},
       {"groups", [](DetectorConfig& c) { c.groups = -1; }},
-      {"max_groups", [](DetectorConfig& c) { c.max_groups = 0; }},
+      {"occurrence_bound", [](DetectorConfig& c) { c.occurrence_bound = 0; }},
       {"continue", [](DetectorConfig& c) { c.continue_factor = 0.5; }},
   };
   EXPECT_TRUE(DefaultDetectorConfig(120).Validate().ok());

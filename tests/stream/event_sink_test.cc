@@ -17,7 +17,8 @@ nlohmann::ordered_json NlohmannEvent(const MotifEvent& e, double fps) {
   nlohmann::ordered_json j;
   j["type"] = ToString(e.type);
   j["frame"] = e.frame;
-  j["t"] = static_cast<double>(e.frame) / fps;
+  (void)fps;
+  j["t"] = e.t;
   j["group"] = e.group;
   if (e.type == MotifEvent::Type::kGroupsUpdated) {
     j["groups"] = e.group;
@@ -28,8 +29,12 @@ nlohmann::ordered_json NlohmannEvent(const MotifEvent& e, double fps) {
   j["end"] = e.end;
   j["match_start"] = e.match_start;
   j["match_end"] = e.match_end;
-  if (e.type == MotifEvent::Type::kInstance) j["instance"] = e.instance;
+  if (e.type == MotifEvent::Type::kInstance || e.type == MotifEvent::Type::kRetracted) j["instance"] = e.instance;
   j["cycle"] = e.cycle;
+  if (e.type != MotifEvent::Type::kRetracted) {
+    j["score"] = static_cast<double>(e.score);
+    j["distance"] = static_cast<double>(e.distance);
+  }
   if (e.type == MotifEvent::Type::kOnset) j["new_group"] = e.new_group;
   return j;
 }
@@ -42,8 +47,11 @@ TEST(EventJson, MatchesTheNlohmannObjectOfMotifMine) {
   const double rates[] = {120, 60, 30, 29.97, 1, 7, 1000};
   for (int i = 0; i < 5000; ++i) {
     MotifEvent e;
-    e.type = static_cast<MotifEvent::Type>(i % 3);
+    e.type = static_cast<MotifEvent::Type>(i % 4);
     e.frame = i < 10 ? i : frame(rng);
+    e.t = static_cast<double>(frame(rng)) / 120.0;
+    e.score = static_cast<float>(i % 101) / 100.0f;
+    e.distance = static_cast<float>(i % 37) / 10.0f;
     e.group = static_cast<int>(frame(rng) % 50) - 1;
     e.start = frame(rng);
     e.end = frame(rng);
@@ -68,13 +76,14 @@ TEST(JsonLinesSink, WritesOneFlushedLinePerEvent) {
   ASSERT_TRUE(sink.ok());
   MotifEvent e;
   e.frame = 120;
+  e.t = 1.0;
   (*sink)->OnEvent(e, 120);
   {
     std::ifstream in(path);  // visible before the sink closes: flushed per event
     std::string line;
     ASSERT_TRUE(std::getline(in, line));
     EXPECT_EQ(line, "{\"type\":\"onset\",\"frame\":120,\"t\":1.0,\"group\":-1,\"start\":0,\"end\":0,"
-                    "\"match_start\":0,\"match_end\":0,\"cycle\":0,\"new_group\":false}");
+                    "\"match_start\":0,\"match_end\":0,\"cycle\":0,\"score\":0.0,\"distance\":0.0,\"new_group\":false}");
   }
   EXPECT_EQ((*sink)->lines(), 1);
   sink->reset();
@@ -112,6 +121,8 @@ TEST(OscSink, SendsOneBareMessagePerEventWithDocumentedArguments) {
   MotifEvent onset;
   onset.type = MotifEvent::Type::kOnset;
   onset.frame = 240;
+  onset.t = 2.0;
+  onset.score = 0.75f;
   onset.group = 3;
   onset.match_start = 60;
   onset.match_end = 120;
@@ -125,6 +136,7 @@ TEST(OscSink, SendsOneBareMessagePerEventWithDocumentedArguments) {
   MotifEvent groups;
   groups.type = MotifEvent::Type::kGroupsUpdated;
   groups.frame = 360;
+  groups.t = 3.0;
   groups.group = 4;
   groups.changed = 2;
   (*sink)->OnEvent(onset, 120);
@@ -146,8 +158,8 @@ TEST(OscSink, SendsOneBareMessagePerEventWithDocumentedArguments) {
   EXPECT_EQ(m.timetag, 1u);  // bare message, not a bundle
   EXPECT_EQ(m.args[0].i, 3);
   EXPECT_EQ(m.args[1].s, "motif-3");
-  EXPECT_EQ(m.args[2].f, 1.0f);
-  EXPECT_FLOAT_EQ(m.args[3].f, 2.0f);   // t = 240 / 120
+  EXPECT_EQ(m.args[2].f, 0.75f);        // score
+  EXPECT_FLOAT_EQ(m.args[3].f, 2.0f);   // t, as the engine set it
   EXPECT_FLOAT_EQ(m.args[4].f, 0.5f);   // earlier occurrence: 60 frames
   EXPECT_EQ(m.args[5].i, 2);            // second onset of group 3
   EXPECT_EQ(m.args[6].i, 240);
@@ -155,9 +167,10 @@ TEST(OscSink, SendsOneBareMessagePerEventWithDocumentedArguments) {
   EXPECT_EQ(m.args[8].i, 1);
   ASSERT_TRUE(r.Read(got[2]).ok());
   EXPECT_EQ(r.messages()[0].address, "/motif/instance");
-  EXPECT_EQ(r.messages()[0].types, "isfffffiii");
+  EXPECT_EQ(r.messages()[0].types, "isfffffiiiff");
   EXPECT_FLOAT_EQ(r.messages()[0].args[3].f, 1.5f);  // start 180 / 120
   EXPECT_EQ(r.messages()[0].args[7].i, 9);
+  EXPECT_FLOAT_EQ(r.messages()[0].args[10].f, 0.75f);  // score
   ASSERT_TRUE(r.Read(got[3]).ok());
   EXPECT_EQ(r.messages()[0].address, "/motif/groups");
   EXPECT_EQ(r.messages()[0].types, "ifii");

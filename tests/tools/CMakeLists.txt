@@ -53,9 +53,9 @@ motif_cli_test(help 0 ARGS --help STDOUT "info")
 
 # motif mine.
 motif_cli_test(mine_summary 0 ARGS mine ${D}/charleston1.amc ${D}/charleston2.amc
-               STDOUT "motif mine: 2 inputs, 1052 frames.*group [0-9]+ \\(rank 1\\): [0-9]+ instances.*charleston[12].amc")
+               STDOUT "motif mine: 2 inputs, 1052 frames.*0-based.*group [0-9]+ \\(rank 1, body\\): [0-9]+ occurrences of .* s, score [0-9.]+, significance.*charleston[12].amc .*score [0-9.]+  \\(exemplar\\)")
 motif_cli_test(mine_json 0 ARGS mine ${D}/131_01.bvh ${D}/131_02.bvh --json -
-               STDOUT "\"format\": \"motifstream.mine/1\".*\"inputs\".*\"first_frame\": 994.*\"groups\".*\"rank\": 1.*\"global_start\".*\"start_s\".*\"stats\".*\"frames_per_second\"")
+               STDOUT "\"format\": \"motifstream.mine/2\".*\"inputs\".*\"first_frame\": 994.*\"groups\".*\"rank\": 1.*\"part\": \"body\".*\"significance\".*\"exemplar\".*\"id\".*\"global_start\".*\"start_s\".*\"score\".*\"distance\".*\"stats\".*\"frames_per_second\"")
 motif_cli_test(mine_events 0 ARGS mine ${D}/131_02.bvh --events -
                STDOUT "\"type\":\"onset\".*\"type\":\"instance\".*\"type\":\"groups\"")
 motif_cli_test(mine_paper_mode 0 ARGS mine ${D}/131_02.bvh --paper --epsilon paper --k 16 --branching 2
@@ -75,7 +75,7 @@ motif_cli_test(mine_bad_window 2 ARGS mine ${D}/131_02.bvh --window 0.5 STDERR "
 # motif mine on the hnswlib backend.
 if(MOTIF_WITH_HNSWLIB)
   motif_cli_test(mine_hnsw 0 ARGS mine --index hnsw ${D}/131_01.bvh ${D}/131_02.bvh
-                 STDOUT "motif mine: 2 inputs.*group [0-9]+ \\(rank 1\\): [0-9]+ instances")
+                 STDOUT "motif mine: 2 inputs.*group [0-9]+ \\(rank 1, body\\): [0-9]+ occurrences")
   set(bench_indexes "exact;hnsw")
 else()
   set(bench_indexes "exact")

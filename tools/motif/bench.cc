@@ -22,7 +22,7 @@
 #include "motif/index/index_factory.h"
 #include "motif/motif/detector.h"
 #include "motif/motion/features.h"
-#include "motif/motion/planted.h"
+#include "motif/eval/planted.h"
 #include "motif/stream/motion_file.h"
 
 #ifndef MOTIF_DEFAULT_SHARED_DATA

@@ -27,9 +27,10 @@ void AddDetectorOptions(CLI::App* cmd, DetectorOptions* o) {
   cmd->add_option("--exclusion", o->exclusion_s, "Exclusion zone E, seconds (default = lambda)")
       ->check(CLI::Range(0.0, 600.0));
   cmd->add_option("--index", o->index, "Neighbour index: exact, lsh or hnsw")->check(CLI::IsMember({"exact", "lsh", "hnsw"}));
-  cmd->add_option("--groups", o->groups, "Group count: auto (eigengap) or N");
-  cmd->add_option("--max-groups", o->max_groups, "Bound for the automatic group count (default 32)")
-      ->check(CLI::Range(1, 10000));
+  cmd->add_option("--groups", o->groups, "Report at most N groups, most significant first (default auto = all)");
+  cmd->add_option("--bound", o->bound,
+                  "Occurrence bound: mean distance to the motif's exemplar, units of epsilon (default 1.5)")
+      ->check(CLI::Range(0.05, 16.0));
   cmd->add_option("--window", o->window_s, "Keep only the last SECONDS (0 = unbounded)")
       ->check(CLI::Range(0.0, 1e9));
   cmd->add_flag("--paper", o->paper, "Paper mode: trellis columns from the index only, no probes");
@@ -62,7 +63,7 @@ Result<DetectorConfig> MakeDetectorConfig(const DetectorOptions& o, double fps) 
   c.drop_static = !o.keep_static;
   c.features.remove_heading = !o.no_heading;
   c.seed = o.seed;
-  c.max_groups = o.max_groups;
+  c.occurrence_bound = o.bound;
   c.index_params.lsh = o.lsh;
   c.index_params.seed = o.seed;
   if (o.epsilon == "paper") {
@@ -168,7 +169,7 @@ int RunMine(const MineOptions& opts) {
   }
   if (!opts.json.empty()) {
     nlohmann::ordered_json j;
-    j["format"] = "motifstream.mine/1";
+    j["format"] = "motifstream.mine/2";
     j["inputs"] = nlohmann::ordered_json::array();
     for (std::size_t i = 0; i < clips.size(); ++i) {
       j["inputs"].push_back({{"path", (*inputs)[i].path},
@@ -188,6 +189,7 @@ int RunMine(const MineOptions& opts) {
                    {"exclusion_s", c.exclusion_s < 0 ? c.min_length_s : c.exclusion_s},
                    {"index", ToString(c.index)},
                    {"groups", opts.detector.groups},
+                   {"bound", c.occurrence_bound},
                    {"window_s", c.window_s},
                    {"continuation_probes", c.continuation_probes},
                    {"drop_static", c.drop_static},
@@ -197,16 +199,26 @@ int RunMine(const MineOptions& opts) {
     j["frames"] = r.frames;
     j["groups"] = nlohmann::ordered_json::array();
     for (const MinedGroup& g : r.groups) {
-      nlohmann::ordered_json gj = {{"id", g.id}, {"rank", g.rank}, {"total_s", g.total_s}};
+      nlohmann::ordered_json gj = {{"id", g.id},
+                                   {"rank", g.rank},
+                                   {"part", "body"},
+                                   {"significance", g.significance},
+                                   {"duration_s", g.duration_s},
+                                   {"mean_score", g.mean_score},
+                                   {"total_s", g.total_s},
+                                   {"exemplar", g.exemplar}};
       gj["instances"] = nlohmann::ordered_json::array();
       for (const MinedInstance& m : g.instances) {
-        gj["instances"].push_back({{"input", m.input},
+        gj["instances"].push_back({{"id", m.id},
+                                   {"input", m.input},
                                    {"start", m.start},
                                    {"end", m.end},
                                    {"global_start", m.global_start},
                                    {"global_end", m.global_end},
                                    {"start_s", m.start_s},
-                                   {"end_s", m.end_s}});
+                                   {"end_s", m.end_s},
+                                   {"score", m.score},
+                                   {"distance", m.distance}});
       }
       j["groups"].push_back(gj);
     }
@@ -229,16 +241,18 @@ int RunMine(const MineOptions& opts) {
                 clips.size(), clips.size() == 1 ? "" : "s", static_cast<long long>(r.frames),
                 static_cast<double>(r.frames) / r.fps, r.fps, r.epsilon,
                 opts.detector.epsilon == "auto" || opts.detector.epsilon == "paper" ? opts.detector.epsilon.c_str() : "given", total_s);
-    std::printf("%zu group%s, %lld onsets, %lld instances\n", r.groups.size(),
-                r.groups.size() == 1 ? "" : "s", static_cast<long long>(r.stats.onsets),
-                static_cast<long long>(r.stats.instances));
+    std::size_t occurrences = 0;
+    for (const MinedGroup& g : r.groups) occurrences += g.instances.size();
+    std::printf("%zu group%s, %zu occurrences, %lld onsets (frames are 0-based, [start, end), at each input's rate)\n",
+                r.groups.size(), r.groups.size() == 1 ? "" : "s", occurrences, static_cast<long long>(r.stats.onsets));
     for (const MinedGroup& g : r.groups) {
-      std::printf("\ngroup %d (rank %d): %zu instances, %.1f s in all\n", g.id, g.rank,
-                  g.instances.size(), g.total_s);
+      std::printf("\ngroup %d (rank %d, body): %zu occurrences of %.2f s, score %.2f, significance %.2f\n", g.id,
+                  g.rank, g.instances.size(), g.duration_s, g.mean_score, g.significance);
       for (const MinedInstance& m : g.instances) {
-        const std::string name = std::filesystem::path((*inputs)[static_cast<std::size_t>(m.input)].path).filename().string();
-        std::printf("  %-28s %7.2f - %7.2f s   frames %lld-%lld\n", name.c_str(), m.start_s, m.end_s,
-                    static_cast<long long>(m.start), static_cast<long long>(m.end));
+        const std::string& name = (*inputs)[static_cast<std::size_t>(m.input)].path;
+        std::printf("  %-40s %7.2f - %7.2f s   frames %5lld - %-5lld  score %.2f%s\n", name.c_str(), m.start_s,
+                    m.end_s, static_cast<long long>(m.start), static_cast<long long>(m.end), m.score,
+                    m.id == g.exemplar ? "  (exemplar)" : "");
       }
     }
   }

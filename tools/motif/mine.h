@@ -17,7 +17,7 @@ struct DetectorOptions {
   double exclusion_s = -1;
   std::string index = "lsh";
   std::string groups = "auto";
-  int max_groups = 32;
+  double bound = 1.5;
   double window_s = 0;
   bool paper = false;
   bool keep_static = false;

@@ -13,7 +13,7 @@
 #include "motif/index/neighbor_index.h"
 #include "motif/match/feature_store.h"
 #include "motif/match/path_tracker.h"
-#include "motif/motif/instance_store.h"
+#include "motif/motif/motif_sets.h"
 #include "motif/motif/motif_event.h"
 #include "motif/motion/features.h"
 #include "motif/motion/skeleton.h"
@@ -42,8 +42,9 @@ struct DetectorConfig {
                                  // of its first frame
   double window_s = 0;           // keep the last window_s seconds; 0 = unbounded (offline)
   double recluster_every_s = 0;  // periodic re-clustering in stream seconds; 0 = on demand
-  int groups = 0;                // re-clustering group count; 0 = automatic (eigengap)
-  int max_groups = 32;           // bound for the automatic group count
+  int groups = 0;                // mining reports at most this many groups (most significant); 0 = all
+  double occurrence_bound = 1.5; // an occurrence's mean distance to its motif's exemplar, at most
+                                 // this many eps (keeps chains of matches from gluing moves)
   IndexKind index = IndexKind::kLsh;
   IndexParams index_params;      // backend settings (derived from eps and dims by default)
   FeatureConfig features;
@@ -56,6 +57,8 @@ struct DetectorConfig {
 };
 
 DetectorConfig DefaultDetectorConfig(double fps);
+// The occurrence tracker's settings derived from a detector config.
+MotifSetConfig MotifSetConfigOf(const DetectorConfig& config);
 
 // One incoming frame: every skeleton joint's local rotation (as in Clip), and its stream time.
 struct Frame {
@@ -76,13 +79,6 @@ struct DetectorStats {
   std::int64_t probes = 0;       // continuation probes evaluated
   std::int64_t column_nodes = 0; // trellis nodes over all frames
   std::size_t memory_bytes = 0;  // features + index + tracker + instances
-};
-
-// A pair of matching segments found by the tracker (one tree's longest path), kept for grouping.
-struct MatchLink {
-  FrameId a_start, a_end;  // the later occurrence
-  FrameId m_start, m_end;  // the earlier one
-  float matches;           // trellis matches along the path
 };
 
 // A re-clustering snapshot (instances, similarity graph) that can run off the detector's thread.
@@ -109,19 +105,22 @@ class Detector {
   void Break(std::vector<MotifEvent>* events);
   // End of stream: processes frames still held for the epsilon warm-up and ends every path.
   void Finish(std::vector<MotifEvent>* events);
-  // Re-clusters the instances by normalized cut; stable ids; appends kGroupsUpdated.
+  // Consolidates the motif sets: groups whose exemplars align within the occurrence bound are
+  // merged (the larger keeps its id; moved occurrences keep theirs, duplicates are retracted);
+  // appends kInstance/kRetracted events per occurrence and one kGroupsUpdated.
   void Recluster(std::vector<MotifEvent>* events);
-  // The same in three steps, so a live runner keeps frames flowing while the cut is computed:
-  // PrepareRecluster copies what the cut needs (O(instances + links), on the detector's thread;
-  // null with fewer than 2 instances), RunRecluster computes it on any thread (touches only the
-  // job), and ApplyRecluster (detector's thread) gives instances their new, inherited group ids.
+  // The same in three steps, so a live runner keeps frames flowing meanwhile: PrepareRecluster
+  // copies the exemplars of candidate pairs (detector's thread; null before eps is known),
+  // RunRecluster aligns them on any thread (touches only the job), and ApplyRecluster
+  // (detector's thread) merges.
   ReclusterJobPtr PrepareRecluster() const;
   static void RunRecluster(ReclusterJob* job);
   void ApplyRecluster(const ReclusterJob& job, std::vector<MotifEvent>* events);
 
-  // Live instances (ordered by start) and their groups.
+  // Live occurrences (ordered by start) and their groups.
   std::vector<Instance> instances() const;
-  const DetectorStats& stats() const;
+  const MotifSets& motif_sets() const;
+  DetectorStats stats() const;
   const DetectorConfig& config() const;
   const FeatureEncoder& encoder() const;
   double epsilon() const;  // 0 until estimated

@@ -90,7 +90,7 @@ class OscSink final : public EventSink {
  private:
   OscSink(std::unique_ptr<UdpSender> sender, std::string prefix);
   std::unique_ptr<UdpSender> sender_;
-  std::string onset_address_, instance_address_, groups_address_;
+  std::string onset_address_, instance_address_, groups_address_, retract_address_;
   std::vector<std::uint8_t> packet_;
   std::vector<int> group_onsets_;  // per group id: onsets so far
   std::string label_;

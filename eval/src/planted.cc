@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "motif/motion/planted.h"
+#include "motif/eval/planted.h"
 
 #include <algorithm>
 #include <cmath>
