@@ -23,6 +23,7 @@
 #include "motif/motif/detector.h"
 #include "motif/motion/features.h"
 #include "motif/eval/planted.h"
+#include "motif/eval/scoring.h"
 #include "motif/stream/motion_file.h"
 
 #ifndef MOTIF_DEFAULT_SHARED_DATA
@@ -52,6 +53,9 @@ constexpr const char* kBenchHelp =
     "    background frames (a lower bound: natural repeats inside a clip, e.g. gait cycles, count false);\n"
     "  unverified_pairs_similar: of the other pairs (sample of <= 2000), those whose sides are close\n"
     "    under D (mean over 16 frames of the nearest-frame D <= eps): real matches the truth cannot name;\n"
+    "  one-to-one p/r and boundary ms (DESIGN.md evaluation rule): each copy and each reported occurrence\n"
+    "    match at most once (overlap >= 50% of the shorter); unmatched occurrences on recurring background\n"
+    "    do not count; boundary = median |start| and |end| error of matched pairs, averaged, in ms;\n"
     "  seed_run_recall: with the Detector's K and run gap, distinct runs of the exact ball (earlier\n"
     "    occurrences) the backend's seeds cover, out of min(K - 1, runs);\n"
     "  agreement_with_exact: the smaller of exact instances found by the backend and backend instances\n"
@@ -298,6 +302,7 @@ struct BackendResult {
   double neighbor_query_us = 0;
   std::int64_t neighbor_violations = 0;
   double instance_recall = 0, instance_precision = 0, pairs_verified = 0;
+  eval::OneToOneScore one_to_one;  // occurrences against planted copies, DESIGN.md §Evaluation
   std::int64_t on_planted = 0, on_background = 0, unexplained = 0;
   std::optional<double> unverified_pairs_similar;  // of the pairs the ground truth cannot confirm
   std::optional<double> exact_found, backend_confirmed;
@@ -626,6 +631,14 @@ int RunBench(const BenchOptions& o) {
     br.instance_precision = br.instances.empty() ? 0.0
                                                  : static_cast<double>(br.on_planted + br.on_background) /
                                                        static_cast<double>(br.instances.size());
+    {
+      std::vector<eval::Interval> t, rep;
+      for (const PlantedCopy& pc : live_copies) t.push_back({pc.start, pc.end, pc.segment, false});
+      for (const Instance& in : br.instances) {
+        rep.push_back({in.start, in.end, in.group, MostlyRecurringBackground(truth, in.start, in.end)});
+      }
+      br.one_to_one = eval::ScoreOneToOne(t, rep);
+    }
     std::int64_t verified = 0, checked = 0, similar = 0;
     std::vector<const Pair*> others;
     for (const Pair& p : pairs) {
@@ -667,8 +680,8 @@ int RunBench(const BenchOptions& o) {
   }
 
   if (human) {
-    std::printf("\n%-6s %12s %9s %9s %9s %8s %8s %8s %8s %8s %8s %8s\n", "index", "frames/s", "p50 us", "p99 us", "B/frame",
-                "nbr rec", "seed rec", "inst rec", "prec", "pairs ok", "D-sim", "agree");
+    std::printf("\n%-6s %12s %9s %9s %9s %8s %8s %8s %8s %8s %8s %8s %8s %8s %8s\n", "index", "frames/s", "p50 us", "p99 us", "B/frame",
+                "nbr rec", "seed rec", "inst rec", "prec", "pairs ok", "D-sim", "agree", "1:1 prec", "1:1 rec", "bound ms");
     for (const auto& r : results) {
       std::vector<double> f, p50, p99;
       for (const auto& x : r.runs) {
@@ -687,9 +700,11 @@ int RunBench(const BenchOptions& o) {
       };
       std::optional<double> agree;
       if (r.exact_found) agree = std::min(*r.exact_found, *r.backend_confirmed);
-      std::printf("%-6s %12.0f %9.1f %9.1f %9.0f %8s %8s %8.3f %8.3f %8.3f %8s %8s\n", ToString(r.kind), Median(f), Median(p50),
-                  Median(p99), r.bytes_per_frame, opt(r.neighbor_recall).c_str(), opt(r.seed_run_recall).c_str(), r.instance_recall,
-                  r.instance_precision, r.pairs_verified, opt(r.unverified_pairs_similar).c_str(), opt(agree).c_str());
+      std::printf("%-6s %12.0f %9.1f %9.1f %9.0f %8s %8s %8.3f %8.3f %8.3f %8s %8s %8.3f %8.3f %8.1f\n", ToString(r.kind),
+                  Median(f), Median(p50), Median(p99), r.bytes_per_frame, opt(r.neighbor_recall).c_str(),
+                  opt(r.seed_run_recall).c_str(), r.instance_recall, r.instance_precision, r.pairs_verified,
+                  opt(r.unverified_pairs_similar).c_str(), opt(agree).c_str(), r.one_to_one.precision, r.one_to_one.recall,
+                  0.5 * (r.one_to_one.median_start_error + r.one_to_one.median_end_error) * 1000.0 / fps);
     }
     std::printf("(medians of %d run%s, one thread; %zu planted copies scored, %zu instances by the first backend)\n",
                 o.repeats, o.repeats == 1 ? "" : "s", live_copies.size(), results.empty() ? 0 : results.front().instances.size());
@@ -716,6 +731,10 @@ int RunBench(const BenchOptions& o) {
       b["neighbor_recall"] = Nullable(r.neighbor_recall);
       b["instance_recall"] = r.instance_recall;
       b["instance_precision"] = r.instance_precision;
+      b["one_to_one_precision"] = r.one_to_one.precision;
+      b["one_to_one_recall"] = r.one_to_one.recall;
+      b["boundary_error_start_ms"] = r.one_to_one.median_start_error * 1000.0 / fps;
+      b["boundary_error_end_ms"] = r.one_to_one.median_end_error * 1000.0 / fps;
       std::optional<double> agree;
       if (r.exact_found) agree = std::min(*r.exact_found, *r.backend_confirmed);
       b["agreement_with_exact"] = Nullable(agree);
