@@ -127,6 +127,10 @@ Result<MineResult> Mine(std::span<const Clip> clips, DetectorConfig config,
     const MotifGroup* motif = sets.group(id);
     grp.duration_s = motif != nullptr ? static_cast<double>(motif->length()) / config.fps : 0.0;
     grp.exemplar = motif != nullptr && sets.Get(motif->exemplar) != nullptr ? motif->exemplar : -1;
+    if (motif != nullptr) {
+      grp.exemplar_start = motif->exemplar_start;
+      grp.exemplar_end = motif->exemplar_end;
+    }
     double sum = 0;
     for (const MinedInstance& m : grp.instances) sum += m.score;
     grp.mean_score = sum / static_cast<double>(grp.instances.size());

@@ -31,6 +31,7 @@ struct MinedGroup {
   double mean_score = 0;
   double significance = 0;    // (occurrences - 1) x duration_s x mean_score: the rank rule
   std::int64_t exemplar = -1; // occurrence the exemplar was taken from (-1 if it left the result)
+  FrameId exemplar_start = 0, exemplar_end = 0;  // the exemplar's frames (global)
   std::vector<MinedInstance> instances;  // by start
 };
 
