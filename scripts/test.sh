@@ -6,6 +6,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/install-deps.sh
+# Layer rules (fails on a violation) and the list of functions over 80 lines (a report).
+python3 scripts/check-layers.py
 build=build/check
 cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMOTIF_WERROR=ON \
   -DMOTIF_SANITIZE=address,undefined -DMOTIF_BUILD_BENCHMARKS=ON -DMOTIF_BUILD_FUZZERS=ON

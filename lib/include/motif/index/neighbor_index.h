@@ -5,10 +5,9 @@
 #include <cstdint>
 #include <span>
 
-namespace motif {
+#include "motif/motion/frame_id.h"
 
-// A frame id: the global, 0-based position of a frame in the stream.
-using FrameId = std::int64_t;
+namespace motif {
 
 struct Neighbor {
   FrameId id = -1;

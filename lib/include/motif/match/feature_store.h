@@ -4,7 +4,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "motif/index/neighbor_index.h"
+#include "motif/motion/frame_id.h"
 #include "motif/util/check.h"
 #include "motif/util/large_buffer.h"
 

@@ -5,7 +5,7 @@
 #include <span>
 #include <vector>
 
-#include "motif/index/neighbor_index.h"
+#include "motif/motion/frame_id.h"
 #include "motif/util/result.h"
 
 namespace motif {

@@ -3,7 +3,7 @@
 
 #include <cstdint>
 
-#include "motif/index/neighbor_index.h"
+#include "motif/motion/frame_id.h"
 
 namespace motif {
 
