@@ -10,7 +10,22 @@ add_executable(motif
   motif/bench.cc
   motif/listen.cc
   motif/replay.cc
+  motif/report.cc
+  motif/export.cc
+  motif/mined_doc.cc
+  ${CMAKE_CURRENT_BINARY_DIR}/report_assets.cc
 )
+# The report page's HTML and JS, embedded as byte arrays.
+set(report_assets ${CMAKE_CURRENT_SOURCE_DIR}/motif/report_page.html ${CMAKE_CURRENT_SOURCE_DIR}/motif/report_page.js)
+add_custom_command(
+  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/report_assets.cc
+  COMMAND ${CMAKE_COMMAND} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/report_assets.cc
+          "-DASSETS=ReportPageHtml=${CMAKE_CURRENT_SOURCE_DIR}/motif/report_page.html|ReportPageJs=${CMAKE_CURRENT_SOURCE_DIR}/motif/report_page.js"
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/motif/embed_assets.cmake
+  DEPENDS ${report_assets} ${CMAKE_CURRENT_SOURCE_DIR}/motif/embed_assets.cmake
+  COMMENT "Embedding the report page"
+  VERBATIM)
+target_include_directories(motif PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/motif)
 target_link_libraries(motif PRIVATE motif::core motif::stream CLI11::CLI11 nlohmann_json::nlohmann_json)
 motif_private_flags(motif)
 # Default clips of `motif bench` (overridden by --data or the MOTIF_SHARED_DATA environment variable).

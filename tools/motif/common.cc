@@ -1,8 +1,13 @@
 // SPDX-License-Identifier: MIT
 #include "common.h"
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
+
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include "motif/stream/motion_file.h"
 
@@ -53,6 +58,37 @@ bool WriteTo(const std::string& path, const std::string& text, std::string* erro
   out << text;
   if (!out) {
     *error = path + ": write failed";
+    return false;
+  }
+  return true;
+}
+
+bool WriteFileAtomically(const std::string& path, const std::string& text, std::string* error) {
+  std::string tmp = path + ".tmp-XXXXXX";
+  const int fd = ::mkstemp(tmp.data());
+  if (fd < 0) {
+    *error = path + ": cannot open for writing (" + std::strerror(errno) + ")";
+    return false;
+  }
+  int failure = 0;  // errno of the first failing step
+  std::size_t done = 0;
+  while (done < text.size() && failure == 0) {
+    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+    if (n > 0) {
+      done += static_cast<std::size_t>(n);
+    } else if (n == 0 || errno != EINTR) {
+      failure = n == 0 ? EIO : errno;
+    }
+  }
+  // mkstemp creates 0600; the result is an ordinary file (0666 less the umask).
+  const mode_t mask = ::umask(0);
+  ::umask(mask);
+  if (failure == 0 && ::fchmod(fd, 0666 & ~mask) != 0) failure = errno;
+  if (::close(fd) != 0 && failure == 0) failure = errno;
+  if (failure == 0 && ::rename(tmp.c_str(), path.c_str()) != 0) failure = errno;
+  if (failure != 0) {
+    ::unlink(tmp.c_str());
+    *error = path + ": write failed (" + std::strerror(failure) + ")";
     return false;
   }
   return true;

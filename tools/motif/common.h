@@ -21,6 +21,9 @@ int ReportError(const Error& error);
 int ReportError(const std::string& message);
 // Writes `text` to PATH ('-' = stdout); false with *error set when it cannot.
 bool WriteTo(const std::string& path, const std::string& text, std::string* error);
+// Writes `text` to PATH through a temporary file in the same folder and a rename, so a failed
+// write never leaves a partial file at PATH. False with *error set when it cannot.
+bool WriteFileAtomically(const std::string& path, const std::string& text, std::string* error);
 
 // Options shared by every subcommand that reads motion files.
 struct InputOptions {

@@ -7,10 +7,12 @@
 
 #include "bench.h"
 #include "common.h"
+#include "export.h"
 #include "info.h"
 #include "listen.h"
 #include "mine.h"
 #include "replay.h"
+#include "report.h"
 
 int main(int argc, char** argv) {
   using namespace motif::cli;
@@ -22,6 +24,10 @@ int main(int argc, char** argv) {
   CLI::App* info_cmd = AddInfoCommand(app, &info);
   MineOptions mine;
   CLI::App* mine_cmd = AddMineCommand(app, &mine);
+  MineOptions report;
+  CLI::App* report_cmd = AddReportCommand(app, &report);
+  MineOptions export_opts;
+  CLI::App* export_cmd = AddExportCommand(app, &export_opts);
   BenchOptions bench;
   CLI::App* bench_cmd = AddBenchCommand(app, &bench);
   ListenOptions listen;
@@ -43,6 +49,8 @@ int main(int argc, char** argv) {
   }
   if (info_cmd->parsed()) return RunInfo(info);
   if (mine_cmd->parsed()) return RunMine(mine);
+  if (report_cmd->parsed()) return RunMine(report);
+  if (export_cmd->parsed()) return RunMine(export_opts);
   if (bench_cmd->parsed()) return RunBench(bench);
   if (listen_cmd->parsed()) return RunListen(listen);
   if (replay_cmd->parsed()) return RunReplay(replay);

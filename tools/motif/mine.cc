@@ -11,9 +11,11 @@
 
 #include <nlohmann/json.hpp>
 
+#include "export.h"
 #include "motif/motif/miner.h"
 #include "motif/motion/features.h"
 #include "motif/stream/event_sink.h"
+#include "report.h"
 
 namespace motif::cli {
 
@@ -105,6 +107,8 @@ CLI::App* AddMineCommand(CLI::App& app, MineOptions* opts) {
   AddDetectorOptions(cmd, &opts->detector);
   cmd->add_option("--json", opts->json, "Write the result as JSON to PATH ('-' = stdout)");
   cmd->add_option("--events", opts->events, "Write every event as JSON lines to PATH ('-' = stdout)");
+  cmd->add_option("--html", opts->html, "Write the HTML report to PATH (see motif report)");
+  cmd->add_option("--export", opts->export_dir, "Write every motif as BVH clips into DIR (see motif export)");
   return cmd;
 }
 
@@ -133,11 +137,12 @@ int RunMine(const MineOptions& opts) {
       return ReportError("--events: folder '" + parent.string() + "' does not exist");
     }
   }
-  if (!opts.json.empty() && opts.json != "-") {
+  for (const auto& [flag, path] : {std::pair{std::string("--json"), &opts.json}, std::pair{opts.html_flag, &opts.html}}) {
+    if (path->empty() || *path == "-") continue;
     std::error_code ec;
-    const auto parent = std::filesystem::path(opts.json).parent_path();
+    const auto parent = std::filesystem::path(*path).parent_path();
     if (!parent.empty() && !std::filesystem::is_directory(parent, ec)) {
-      return ReportError("--json: folder '" + parent.string() + "' does not exist");
+      return ReportError(flag + ": folder '" + parent.string() + "' does not exist");
     }
   }
   auto inputs = LoadInputs(opts.input);
@@ -166,7 +171,7 @@ int RunMine(const MineOptions& opts) {
     }
     if (!WriteTo(opts.events, text, &err)) return ReportError(err);
   }
-  if (!opts.json.empty()) {
+  if (!opts.json.empty() || !opts.html.empty() || !opts.export_dir.empty()) {
     nlohmann::ordered_json j;
     j["format"] = "motifstream.mine/1";
     j["inputs"] = nlohmann::ordered_json::array();
@@ -222,7 +227,18 @@ int RunMine(const MineOptions& opts) {
                   {"static_dropped", r.stats.static_dropped},
                   {"index_candidates", r.stats.index.candidates},
                   {"probes", r.stats.probes}};
-    if (!WriteTo(opts.json, j.dump(2) + "\n", &err)) return ReportError(err);
+    if (!opts.json.empty() && !WriteTo(opts.json, j.dump(2) + "\n", &err)) return ReportError(err);
+    std::vector<std::string> paths;
+    for (const auto& in : *inputs) paths.push_back(in.path);
+    if (!opts.html.empty()) {
+      auto page = BuildReportHtml(j, clips, paths);
+      if (!page.ok()) return ReportError(page.error());
+      if (!WriteFileAtomically(opts.html, *page, &err)) return ReportError(err);
+    }
+    if (!opts.export_dir.empty()) {
+      auto written = ExportMotifs(j, clips, paths, opts.export_dir);
+      if (!written.ok()) return ReportError(written.error());
+    }
   }
   if (opts.json != "-" && opts.events != "-") {
     std::printf("motif mine: %zu input%s, %lld frames (%.1f s at %g fps), epsilon %.3f (%s), %.2f s\n",

@@ -35,6 +35,9 @@ struct MineOptions {
   DetectorOptions detector;
   std::string json;    // "" = none, "-" = stdout
   std::string events;  // JSON lines path
+  std::string html;    // report page path (report.h), "" = none
+  std::string html_flag = "--html";  // how errors name it
+  std::string export_dir;  // BVH clips folder (export.h), "" = none
 };
 CLI::App* AddMineCommand(CLI::App& app, MineOptions* opts);
 int RunMine(const MineOptions& opts);
