@@ -72,6 +72,37 @@ motif_cli_test(mine_mixed_rigs 2 ARGS mine ${D}/131_02.bvh ${D}/charleston1.amc 
 motif_cli_test(mine_bad_file 2 ARGS mine ${B}/nan.bvh STDERR "^error: [^\n]*nan.bvh:20: ")
 motif_cli_test(mine_bad_window 2 ARGS mine ${D}/131_02.bvh --window 0.5 STDERR "^error: window must be at least")
 
+# motif report / export: bad input and unwritable outputs.
+motif_cli_test(report_bad_file 2 ARGS report ${B}/nan.bvh -o r.html STDERR "^error: [^\n]*nan.bvh:20: ")
+motif_cli_test(report_no_output 2 ARGS report ${D}/131_02.bvh STDERR "^error: .*output")
+motif_cli_test(report_bad_folder 2 ARGS report ${D}/131_02.bvh -o /nonexistent/dir/r.html
+               STDERR "^error: -o: folder '/nonexistent/dir' does not exist")
+motif_cli_test(report_bad_lambda 2 ARGS report ${D}/131_02.bvh -o r.html --lambda -1 STDERR "^error: .*lambda")
+motif_cli_test(mine_html_bad_folder 2 ARGS mine ${D}/131_02.bvh --html /nonexistent/dir/r.html
+               STDERR "^error: --html: folder '/nonexistent/dir' does not exist")
+motif_cli_test(export_bad_file 2 ARGS export ${B}/nan.bvh -o clips STDERR "^error: [^\n]*nan.bvh:20: ")
+motif_cli_test(export_no_output 2 ARGS export ${D}/131_02.bvh STDERR "^error: .*output")
+motif_cli_test(export_mixed_rigs 2 ARGS export ${D}/131_02.bvh ${D}/charleston1.amc -o clips
+               STDERR "^error: input 2 has another skeleton")
+# A target that cannot be written (here: a folder) is an error, and no temporary file remains.
+add_test(NAME cli.report_unwritable COMMAND ${CMAKE_COMMAND} -DMOTIF=$<TARGET_FILE:motif> -DDATA=${D}
+         -DOUT=${CMAKE_CURRENT_BINARY_DIR}/report_unwritable -P ${CMAKE_CURRENT_SOURCE_DIR}/report_unwritable.cmake)
+set_tests_properties(cli.report_unwritable PROPERTIES LABELS cli)
+
+# The report in a real browser (headless Chromium; skipped with a message where it is absent).
+add_test(NAME cli.report_browser COMMAND ${CMAKE_COMMAND} -DMOTIF=$<TARGET_FILE:motif> -DDATA=${D}
+         -DOUT=${CMAKE_CURRENT_BINARY_DIR}/report_browser -P ${CMAKE_CURRENT_SOURCE_DIR}/report_browser.cmake)
+set_tests_properties(cli.report_browser PROPERTIES LABELS "cli;browser" TIMEOUT 600
+                     SKIP_REGULAR_EXPRESSION "SKIPPED: chromium not found")
+
+# motif export round trip (reads the clips back with the stream readers).
+add_executable(motif_export_tests export_test.cc)
+target_link_libraries(motif_export_tests PRIVATE motif::stream motif_test_support GTest::gtest_main
+                      nlohmann_json::nlohmann_json motif_warnings motif_sanitize)
+target_compile_definitions(motif_export_tests PRIVATE MOTIF_BIN="$<TARGET_FILE:motif>")
+add_dependencies(motif_export_tests motif)
+gtest_discover_tests(motif_export_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS cli TIMEOUT 300)
+
 # motif mine on the hnswlib backend.
 if(MOTIF_WITH_HNSWLIB)
   motif_cli_test(mine_hnsw 0 ARGS mine --index hnsw ${D}/131_01.bvh ${D}/131_02.bvh
