@@ -168,6 +168,24 @@ TEST(Export, BvhKeepsEveryChannelValue) {
   fs::remove_all(work);
 }
 
+// `motif mine --export DIR --html PATH` writes what `motif export` and `motif report` write.
+TEST(Export, MineWritesClipsAndPage) {
+  const std::string d = motif::testing::TestDataDir();
+  const fs::path work = FreshDir("mine_flags");
+  const CliRun r = Motif({"mine", d + "/131_02.bvh", "--export", (work / "clips").string(), "--html",
+                          (work / "page.html").string(), "--json", (work / "mine.json").string()}, work);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto mine = nlohmann::json::parse(ReadAll(work / "mine.json"));
+  const auto manifest = nlohmann::json::parse(ReadAll(work / "clips" / "motifs.json"));
+  ASSERT_GT(mine["groups"].size(), 0u);
+  EXPECT_GT(manifest["clips"].size(), mine["groups"].size());
+  const std::string page = ReadAll(work / "page.html");
+  EXPECT_EQ(page.rfind("<!doctype html>", 0), 0u);
+  EXPECT_NE(page.find("\"format\":\"motifstream.report/1\""), std::string::npos);
+  EXPECT_EQ(page.find("@MOTIF_"), std::string::npos) << "a template placeholder was left unfilled";
+  fs::remove_all(work);
+}
+
 TEST(Export, UnwritableFolderIsAnErrorAndWritesNothing) {
   const std::string d = motif::testing::TestDataDir();
   const fs::path work = FreshDir("unwritable");

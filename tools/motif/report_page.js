@@ -205,21 +205,41 @@
       this.pts = new Float32Array(3 * this.rig.points);
       this.frame = -1;
       this.bounds = null;
+      this.hidden = -1;  // a joint left out of the drawing (see measure)
+      this.centre = [0, 0];
     }
     frameAt(phase) { return this.span[1] + phase * Math.max(0, this.span[2] - this.span[1] - 1); }
     solveAt(f) {
       this.track.pose(f, this.q, this.root);
       this.rig.solve(this.q, this.root, this.pts);
+      // The view follows the body's horizontal centre, not the root: some rigs keep a root on the floor.
+      let x = 0, z = 0, n = 0;
+      for (let j = 0; j < this.rig.points; ++j) {
+        if (j === this.hidden) continue;
+        x += this.pts[3 * j]; z += this.pts[3 * j + 2]; ++n;
+      }
+      this.centre = [x / n, z / n];
     }
-    // Extent around the root over the span, so the figure keeps one scale while it plays.
+    // Extent around the centre over the span, so the figure keeps one scale while it plays.
     measure() {
+      // A first root that never moves (a ground marker such as Bandai-Namco's joint_Root) is not
+      // drawn: its bone and its place would only pull the view away from the body.
+      const fr = this.rig.firstRoot;
+      let still = !this.track.moving.includes(fr), r0 = null;
+      for (let i = 0; i <= 16 && still; ++i) {
+        this.track.pose(this.frameAt(i / 16), this.q, this.root);
+        if (!r0) r0 = Array.from(this.root);
+        still = Math.hypot(this.root[0] - r0[0], this.root[1] - r0[1], this.root[2] - r0[2]) < 1e-6;
+      }
+      this.hidden = still && this.rig.points > 1 ? fr : -1;
       let lo = Infinity, hi = -Infinity, radius = 0;
       for (let i = 0; i <= 16; ++i) {
         this.solveAt(this.frameAt(i / 16));
-        const p = this.pts, rx = this.root[0], rz = this.root[2];
+        const p = this.pts, [cx, cz] = this.centre;
         for (let j = 0; j < this.rig.points; ++j) {
+          if (j === this.hidden) continue;
           lo = Math.min(lo, p[3 * j + 1]); hi = Math.max(hi, p[3 * j + 1]);
-          radius = Math.max(radius, Math.hypot(p[3 * j] - rx, p[3 * j + 2] - rz));
+          radius = Math.max(radius, Math.hypot(p[3 * j] - cx, p[3 * j + 2] - cz));
         }
       }
       const height = Math.max(hi - lo, 1e-3);
@@ -240,7 +260,7 @@
       const el = view.elevation, ce = Math.cos(el), se = Math.sin(el);
       const span = Math.max(2 * b.radius, b.height * ce + 2 * b.radius * se);
       const scale = (S * (this.detail ? 0.88 : 0.94)) / span, dist = 4 * span;
-      const cx = this.root[0], cz = this.root[2], cy = b.floor + b.height / 2;
+      const [cx, cz] = this.centre, cy = b.floor + b.height / 2;
       const proj = (x, y, z, out, o) => {
         const rx = x - cx, ry = y - cy, rz = z - cz;
         const x1 = ca * rx + sa * rz, z1 = -sa * rx + ca * rz;
@@ -280,6 +300,7 @@
       const width = this.detail ? Math.max(2, S / 70) : Math.max(1.6, S / 40);
       ctx.lineCap = 'round';
       for (const [u, v, side] of bones) {
+        if (u === this.hidden) continue;
         ctx.strokeStyle = COLORS[side];
         ctx.lineWidth = width;
         ctx.beginPath();
@@ -300,6 +321,7 @@
       if (this.detail) {
         ctx.fillStyle = '#ffffff';
         for (let j = 0; j < this.rig.joints; ++j) {
+          if (j === this.hidden) continue;
           ctx.beginPath();
           ctx.arc(sp[3 * j], sp[3 * j + 1], width * 0.55, 0, 2 * Math.PI);
           ctx.fill();
