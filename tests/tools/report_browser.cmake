@@ -16,6 +16,7 @@ if(NOT CHROMIUM)
   return()
 endif()
 
+get_filename_component(OUT "${OUT}" ABSOLUTE)  # file:// URLs need absolute paths
 file(REMOVE_RECURSE "${OUT}")
 file(MAKE_DIRECTORY "${OUT}")
 set(page "${OUT}/report.html")
@@ -57,7 +58,7 @@ set(browser "${CHROMIUM}" --headless --disable-gpu --no-sandbox --no-first-run -
     --disable-background-networking --disable-sync --user-data-dir=${OUT}/profile
     "--host-resolver-rules=MAP * ~NOTFOUND" --proxy-server=127.0.0.1:9 --hide-scrollbars
     --enable-logging=stderr --v=0)
-execute_process(COMMAND ${browser} --virtual-time-budget=5000 --dump-dom "file://${page}"
+execute_process(COMMAND ${browser} --virtual-time-budget=5000 --window-size=1280,1640 --dump-dom "file://${page}"
                 RESULT_VARIABLE code OUTPUT_VARIABLE dom ERROR_VARIABLE log TIMEOUT 120)
 if(NOT code EQUAL 0)
   message(FATAL_ERROR "chromium failed (${code}):\n${log}")

@@ -740,6 +740,11 @@
   // Waits for the first visible card to show a new animation frame, then compares its pixels.
   function selfCheck() {
     if (check.status !== 'pending') return;
+    selfCheckStep();
+    checkBox.textContent = JSON.stringify(check);
+    checkBox.dataset.status = check.status;
+  }
+  function selfCheckStep() {
     check.resources = performance.getEntriesByType('resource').length;
     check.errors = window.motifErrors;
     const sane = check.cards === check.groups && check.bars === check.occurrences && !check.errors.length && !check.resources;
@@ -758,8 +763,6 @@
         }
       }
     }
-    checkBox.textContent = JSON.stringify(check);
-    checkBox.dataset.status = check.status;
   }
 
   let last = null;
@@ -781,8 +784,18 @@
     selfCheck();
     requestAnimationFrame(tick);
   }
-  for (const c of cards) if (c.visible) drawCard(c);
-  check.ready_ms = Math.round(performance.now());
+  // Only what is on screen is drawn (and its poses decoded) before the page is ready; the
+  // observer above wakes the rest as they scroll into view.
+  for (const c of cards) {
+    const r = c.root.getBoundingClientRect();
+    c.visible = r.top < window.innerHeight + 200 && r.bottom > -200;
+    if (c.visible) drawCard(c);
+  }
+  check.ready_ms = Math.round(performance.now());  // since navigation start: parsed, decoded, drawn
   selfCheck();
+  window.addEventListener('load', () => {
+    check.load_ms = Math.round(performance.now());
+    checkBox.textContent = JSON.stringify(check);
+  });
   requestAnimationFrame(tick);
 })();
