@@ -9,6 +9,7 @@ packages=(
   libeigen3-dev libboost-dev libcli11-dev nlohmann-json3-dev libspectra-dev
   libgtest-dev libgmock-dev libbenchmark-dev libhnswlib-dev
   liblo-tools clang-14 libclang-rt-14-dev
+  chromium  # the browser test of `motif report` (headless)
 )
 
 missing=()
