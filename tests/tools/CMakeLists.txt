@@ -103,6 +103,13 @@ target_compile_definitions(motif_export_tests PRIVATE MOTIF_BIN="$<TARGET_FILE:m
 add_dependencies(motif_export_tests motif)
 gtest_discover_tests(motif_export_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS cli TIMEOUT 300)
 
+# Reading the mine document (a tools source compiled into its test).
+add_executable(motif_mined_doc_tests mined_doc_test.cc ${PROJECT_SOURCE_DIR}/tools/motif/mined_doc.cc)
+target_include_directories(motif_mined_doc_tests PRIVATE ${PROJECT_SOURCE_DIR}/tools/motif)
+target_link_libraries(motif_mined_doc_tests PRIVATE motif::core GTest::gtest_main nlohmann_json::nlohmann_json
+                      motif_warnings motif_sanitize)
+gtest_discover_tests(motif_mined_doc_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS cli)
+
 # motif mine on the hnswlib backend.
 if(MOTIF_WITH_HNSWLIB)
   motif_cli_test(mine_hnsw 0 ARGS mine --index hnsw ${D}/131_01.bvh ${D}/131_02.bvh

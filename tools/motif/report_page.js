@@ -451,11 +451,6 @@
         bar.style.top = (2 + lane * 18) + 'px';
         bar.style.background = groupColor(gi);
         const g = groups[gi];
-        if (hasNum(o, 'score') && o.score >= 0 && o.score <= 1) {
-          const fill = el('div', 'fill');
-          fill.style.height = (100 * o.score) + '%';
-          bar.append(fill);
-        }
         bar.append(el('span', '', String(g.id !== undefined ? g.id : gi) + (g.part ? ' ' + g.part : '') +
           (hasNum(o, 'score') ? ' · ' + fmtNum(o.score) : '')));
         bar.addEventListener('mousemove', (ev) => showTip(occTip(gi, k), ev));
@@ -534,7 +529,8 @@
       const o = occ[k];
       cap.append(el('b', '', '#' + (k + 1)), ' at ' + startS(o).toFixed(2) + ' s', el('br'),
         inputName(s[0]).replace(/\.[a-z0-9]+$/i, ''), el('br'),
-        durs[k].toFixed(2) + ' s · ×' + (exDur / durs[k]).toFixed(2) + (hasNum(o, 'score') ? ' · ' + fmtNum(o.score) : ''));
+        durs[k].toFixed(2) + ' s · ×' + (exDur / durs[k]).toFixed(2));
+      if (hasNum(o, 'score')) cap.append(el('br'), 'score ' + fmtNum(o.score));
       fig.addEventListener('mousemove', (ev) => showTip(occTip(gi, k) + '<br>plays at ×' + (exDur / durs[k]).toFixed(2) +
         ' its own speed, in step with the exemplar', ev));
       fig.addEventListener('mouseleave', hideTip);
