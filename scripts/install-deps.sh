@@ -10,6 +10,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev libhnswlib-dev
   liblo-tools clang-14 libclang-rt-14-dev
   python3
+  chromium  # the browser test of `motif report` (headless)
 )
 
 missing=()
