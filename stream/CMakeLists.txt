@@ -1,6 +1,8 @@
 # SPDX-License-Identifier: MIT
 add_library(motif_stream
   src/text_scanner.cc
+  src/utf8.cc
+  src/atomic_file.cc
   src/bvh_reader.cc
   src/asf_amc_reader.cc
   src/motion_file.cc

@@ -30,13 +30,6 @@ constexpr std::size_t kMaxRotations = std::size_t{1} << 28;  // same bound as th
 constexpr double kDefaultFps = 120.0;
 
 
-std::string Quote(std::string_view s) {
-  std::string out = "'";
-  out.append(s);
-  out += '\'';
-  return out;
-}
-
 // rx ry rz tx ty tz l (any case) -> kAsf* code, else -1.
 int DofCode(std::string_view tok) {
   if (tok.size() == 1) return LowerAscii(tok[0]) == 'l' ? kAsfL : -1;
@@ -181,7 +174,7 @@ std::optional<Error> AsfParser::ReadDoubles(std::span<double> out, std::string_v
     const auto v = ParseDouble(*tok);
     if (!v) {
       return s_.Fail("expected " + std::to_string(out.size()) + " numbers after " +
-                     std::string(what) + ", got " + Quote(*tok));
+                     std::string(what) + ", got " + Quote(*tok) + NumberProblem(*tok));
     }
     out[i] = *v;
   }
@@ -699,6 +692,8 @@ Result<Clip> ParseAmc(const AsfSkeleton& asf, std::string_view text, const std::
   // which (index `joints` = the frame number line) and try that one first.
   std::vector<std::size_t> next_after(joints + 1, 0);
   std::size_t prev_seg = joints;
+  std::unordered_map<std::string, std::size_t> by_name;  // lower-case name -> first segment
+  std::string lowered;
 
   // Checks that the current frame has every moving segment.
   auto check_frame = [&](bool at_end) -> std::optional<Error> {
@@ -766,19 +761,23 @@ Result<Clip> ParseAmc(const AsfSkeleton& asf, std::string_view text, const std::
     }
 
     if (frame_index < 0) {
-      return s.Fail("expected a frame number (an integer alone on its line), got " + Quote(tok));
+      const bool digits = tok.find_first_not_of("+-0123456789") == std::string_view::npos;
+      return s.Fail("expected a frame number (an integer alone on its line), got " + Quote(tok) +
+                    (digits ? " (out of range)" : ""));
     }
     // A bone line: find its segment.
     std::size_t seg = joints;
     if (const std::size_t guess = next_after[prev_seg]; EqualsIgnoreCase(sk.names[guess], tok)) {
       seg = guess;
     } else {
-      for (std::size_t k = 0; k < joints; ++k) {
-        if (EqualsIgnoreCase(sk.names[k], tok)) {
-          seg = k;
-          break;
-        }
+      // A hash lookup, built on the first miss: a linear scan per bone line would be
+      // quadratic in the bone count (100,000 bones: minutes).
+      if (by_name.empty()) {
+        for (std::size_t k = 0; k < joints; ++k) by_name.emplace(ToLower(sk.names[k]), k);
       }
+      lowered.assign(tok);
+      for (char& c : lowered) c = LowerAscii(c);
+      if (const auto it = by_name.find(lowered); it != by_name.end()) seg = it->second;
     }
     if (seg == joints) {
       return s.Fail("unknown bone " + Quote(tok) + " in frame " + std::to_string(frame_number) +
@@ -810,7 +809,7 @@ Result<Clip> ParseAmc(const AsfSkeleton& asf, std::string_view text, const std::
       if (!x) {
         return s.Fail("expected a number for value " + std::to_string(count + 1) + " (" +
                       DofName(p.dofs[count]) + ") of bone " + Quote(sk.names[seg]) + " in frame " +
-                      std::to_string(frame_number) + ", got " + Quote(*v));
+                      std::to_string(frame_number) + ", got " + Quote(*v) + NumberProblem(*v));
       }
       if (std::fabs(*x) > std::numeric_limits<float>::max()) {  // stored as float
         return s.Fail("value " + Quote(*v) + " of bone " + Quote(sk.names[seg]) + " in frame " +

@@ -35,20 +35,6 @@ bool StartsWithIgnoreCase(std::string_view s, std::string_view prefix) {
   return s.size() >= prefix.size() && EqualsIgnoreCase(s.substr(0, prefix.size()), prefix);
 }
 
-// Quotes a token for a message, shortened so a megabyte of garbage cannot bloat the error.
-std::string Quote(std::string_view token) {
-  constexpr std::size_t kMaxShown = 40;
-  std::string out = "'";
-  if (token.size() > kMaxShown) {
-    out.append(token.substr(0, kMaxShown));
-    out += "...";
-  } else {
-    out.append(token);
-  }
-  out += '\'';
-  return out;
-}
-
 std::string Got(const std::optional<std::string_view>& token) {
   return token ? Quote(*token) : std::string("end of file");
 }
@@ -73,16 +59,6 @@ bool IsStructuralToken(std::string_view t) {
 bool EndsJointName(std::string_view t) {
   return t == "{" || t == "}" || t == "OFFSET" || t == "CHANNELS" || t == "JOINT" || t == "ROOT" ||
          t == "End" || t == "MOTION";
-}
-
-// Why a motion token is not a usable number, for the error message.
-std::string NumberProblem(std::string_view token) {
-  const std::string lower = ToLower(token.substr(0, std::min<std::size_t>(token.size(), 16)));
-  if (lower.find("nan") != std::string::npos || lower.find("inf") != std::string::npos) {
-    return " (NaN and infinity are not allowed)";
-  }
-  if (ParseDouble(token).has_value()) return " (out of range for a float)";
-  return "";
 }
 
 // A finite double that also fits a float (positions and offsets are stored as float).
@@ -457,7 +433,12 @@ Result<Clip> ParseBvh(std::string_view text, const std::string& file_name) {
       if (frames) return s.Fail("second 'Frames:' in the MOTION header");
       auto value = LabelValue(&s, label.substr(6));
       frames = value ? ParseInt(*value) : std::nullopt;
-      if (!frames) return s.Fail("expected a whole number after 'Frames:', got " + Got(value));
+      if (!frames) {
+        const bool digits = value && !value->empty() &&
+                            value->find_first_not_of("+0123456789") == std::string_view::npos;
+        return s.Fail("expected a whole number after 'Frames:', got " + Got(value) +
+                      (digits ? " (too large)" : ""));
+      }
       if (*frames < 0) return s.Fail("Frames must not be negative, got " + ToStr(*frames));
       last = *value;
     } else if (StartsWithIgnoreCase(label, "Frame")) {

@@ -3,13 +3,13 @@
 
 #include <charconv>
 #include <cmath>
-#include <fstream>
 #include <functional>
 #include <limits>
 #include <numbers>
 #include <string_view>
 #include <system_error>
 
+#include "motif/stream/atomic_file.h"
 #include "motif/stream/bvh_reader.h"
 #include "motif/stream/motion_file.h"
 
@@ -230,12 +230,7 @@ Result<BvhTextEncoder> BvhTextEncoder::Create(const Skeleton& source) {
 }
 
 Status BvhTextEncoder::WriteSkeleton(const std::string& path) const {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) return Error{ErrorCode::kIo, "cannot open for writing", path, 0};
-  out.write(text_.data(), static_cast<std::streamsize>(text_.size()));
-  out.close();
-  if (!out) return Error{ErrorCode::kIo, "write failed", path, 0};
-  return Status::Ok();
+  return stream::WriteFileAtomic(path, text_);
 }
 
 void BvhTextEncoder::EncodeFrame(const Clip& clip, std::size_t frame,

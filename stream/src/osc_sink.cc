@@ -5,6 +5,7 @@
 #include "motif/stream/event_sink.h"
 #include "motif/stream/osc.h"
 #include "motif/stream/udp.h"
+#include "motif/stream/utf8.h"
 
 namespace motif::stream {
 
@@ -17,7 +18,8 @@ Result<std::unique_ptr<OscSink>> OscSink::Open(const std::string& endpoint, cons
   if (!ep.ok()) return ep.error();
   auto sender = UdpSender::Open(*ep);
   if (!sender.ok()) return sender.error();
-  return std::unique_ptr<OscSink>(new OscSink(std::move(sender).value(), prefix));
+  // OSC strings must be valid UTF-8 on the wire, whatever bytes the prefix was given as.
+  return std::unique_ptr<OscSink>(new OscSink(std::move(sender).value(), ToValidUtf8(prefix)));
 }
 
 OscSink::OscSink(std::unique_ptr<UdpSender> sender, std::string prefix)

@@ -1,8 +1,10 @@
 // SPDX-License-Identifier: MIT
 #include "motif/stream/text_scanner.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <limits>
 #include <system_error>
 
 namespace motif::stream {
@@ -81,35 +83,68 @@ Error TextScanner::FailAt(int line, std::string message) const {
   return Error{ErrorCode::kParse, std::move(message), file_, line};
 }
 
-std::optional<double> ParseDouble(std::string_view token) {
-  if (token.empty()) return std::nullopt;
+namespace {
+
+enum class NumberKind { kNumber, kNotANumber, kOutOfRange };
+
+NumberKind ReadDouble(std::string_view token, double* out) {
+  if (token.empty()) return NumberKind::kNotANumber;
   std::string buf;  // only for the rare forms from_chars rejects ("+1", ".5", "-.5")
   std::string_view s = token;
   if (s.front() == '+') s.remove_prefix(1);
-  if (s.empty()) return std::nullopt;
+  if (s.empty()) return NumberKind::kNotANumber;
   bool neg = false;
   std::string_view body = s;
   if (body.front() == '-') {
     neg = true;
     body.remove_prefix(1);
   }
-  if (body.empty()) return std::nullopt;
+  if (body.empty()) return NumberKind::kNotANumber;
   // from_chars accepts "inf"/"nan": reject anything that does not start with a digit or a dot.
-  if (!(body.front() == '.' || (body.front() >= '0' && body.front() <= '9'))) return std::nullopt;
+  if (!(body.front() == '.' || (body.front() >= '0' && body.front() <= '9'))) return NumberKind::kNotANumber;
   if (body.front() == '.') {
-    if (body.size() < 2 || body[1] < '0' || body[1] > '9') return std::nullopt;
+    if (body.size() < 2 || body[1] < '0' || body[1] > '9') return NumberKind::kNotANumber;
     buf.reserve(body.size() + 2);
     if (neg) buf += '-';
     buf += '0';
     buf.append(body);
     s = buf;
   }
-  double v = 0;
   const char* first = s.data();
   const char* last = s.data() + s.size();
-  auto [ptr, ec] = std::from_chars(first, last, v, std::chars_format::general);
-  if (ec != std::errc() || ptr != last || !std::isfinite(v)) return std::nullopt;
+  auto [ptr, ec] = std::from_chars(first, last, *out, std::chars_format::general);
+  if (ptr != last) return NumberKind::kNotANumber;
+  if (ec == std::errc::result_out_of_range) return NumberKind::kOutOfRange;
+  if (ec != std::errc() || !std::isfinite(*out)) return NumberKind::kNotANumber;
+  return NumberKind::kNumber;
+}
+
+}  // namespace
+
+std::optional<double> ParseDouble(std::string_view token) {
+  double v = 0;
+  if (ReadDouble(token, &v) != NumberKind::kNumber) return std::nullopt;
   return v;
+}
+
+std::string NumberProblem(std::string_view token) {
+  const std::string lower = ToLower(token.substr(0, std::min<std::size_t>(token.size(), 16)));
+  if (lower.find("nan") != std::string::npos || lower.find("inf") != std::string::npos) {
+    return " (NaN and infinity are not allowed)";
+  }
+  double v = 0;
+  switch (ReadDouble(token, &v)) {
+    case NumberKind::kOutOfRange:
+      return " (out of range for a double: " + std::to_string(token.size()) + " characters)";
+    case NumberKind::kNumber:
+      if (std::fabs(v) > static_cast<double>(std::numeric_limits<float>::max())) {
+        return " (out of range for a float)";
+      }
+      return "";
+    case NumberKind::kNotANumber:
+      return "";
+  }
+  return "";
 }
 
 std::optional<long long> ParseInt(std::string_view token) {
@@ -119,6 +154,15 @@ std::optional<long long> ParseInt(std::string_view token) {
   auto [ptr, ec] = std::from_chars(token.data(), token.data() + token.size(), v);
   if (ec != std::errc() || ptr != token.data() + token.size()) return std::nullopt;
   return v;
+}
+
+std::string Quote(std::string_view token) {
+  constexpr std::size_t kMaxShown = 40;
+  std::string out = "'";
+  out.append(token.substr(0, kMaxShown));
+  if (token.size() > kMaxShown) out += "...";
+  out += '\'';
+  return out;
 }
 
 char LowerAscii(char c) { return (c >= 'A' && c <= 'Z') ? static_cast<char>(c - 'A' + 'a') : c; }

@@ -126,12 +126,18 @@ Kind Classify(std::string_view address) {
   return Kind::kOther;
 }
 
+// Positions are metres; beyond this a value is garbage, and root + rotated Hips could overflow.
+constexpr float kMaxPosition = 1e6f;
+
 // A transform message: name + 7 finite floats with a usable quaternion (extra args ignored).
 bool ValidTransform(const osc::Message& m) {
   if (m.args.size() < 8) return false;
   if (m.args[0].type != 's' && m.args[0].type != 'S') return false;
   for (std::size_t k = 1; k < 8; ++k) {
     if (m.args[k].type != 'f' || !std::isfinite(m.args[k].f)) return false;
+  }
+  for (std::size_t k = 1; k < 4; ++k) {
+    if (std::fabs(m.args[k].f) > kMaxPosition) return false;
   }
   const float n2 = m.args[4].f * m.args[4].f + m.args[5].f * m.args[5].f +
                    m.args[6].f * m.args[6].f + m.args[7].f * m.args[7].f;

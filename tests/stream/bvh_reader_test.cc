@@ -643,6 +643,22 @@ TEST(BvhReaderErrors, LyingFramesHeaderIsTruncationNotAHugeAllocation) {
               "expected a whole number after 'Frames:'");
 }
 
+TEST(BvhReaderErrors, TenThousandDigitNumbers) {
+  const std::string ones(10000, '1'), zeros(10000, '0');
+  // Out of range as a double: said so, with the token shortened in the message.
+  ExpectError(Parse(Hierarchy() + Motion("1", "0.5", ones + " 2 3 4 5 6 7 8 9\n")), 19,
+              "(out of range for a double: 10000 characters)");
+  ExpectError(Parse(Hierarchy() + Motion("1", "0.5", "1 2 0." + zeros + "1 4 5 6 7 8 9\n")), 19,
+              "channel 3 of frame 1");
+  ExpectError(Parse(Hierarchy() + Motion(ones, "0.5", kTwoFrames)), 17,
+              "expected a whole number after 'Frames:', got '1111111111");
+  ExpectError(Parse(Hierarchy() + Motion(ones, "0.5", kTwoFrames)), 17, "(too large)");
+  // Many digits of a representable value are fine.
+  const auto r = Parse(Hierarchy() + Motion("1", "0.5", "1." + zeros + " 2 3 4 5 6 7 8 9\n"));
+  ASSERT_TRUE(r.ok()) << r.error().ToString();
+  EXPECT_FLOAT_EQ(r->root_positions[0].x(), 1.0f);
+}
+
 TEST(BvhReaderErrors, TooManyRotationsIsRejectedBeforeAllocating) {
   // 20000 channel-less joints x 20000 one-value frames = 4e8 quaternions > the 2^28 limit.
   std::string text = "HIERARCHY\nROOT R\n{\nOFFSET 0 0 0\nCHANNELS 1 Xrotation\n";

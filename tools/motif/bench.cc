@@ -436,6 +436,7 @@ CLI::App* AddBenchCommand(CLI::App& app, BenchOptions* o) {
 }
 
 int RunBench(const BenchOptions& o) {
+  ExitOnInterrupt();
   using Clock = std::chrono::steady_clock;
   auto n_parsed = ParseCount(o.frames, "--frames", 1000, 1e10);
   if (!n_parsed.ok()) return ReportError(n_parsed.error());
@@ -759,7 +760,7 @@ int RunBench(const BenchOptions& o) {
     j["hnsw"] = {{"space", o.hnsw_space}, {"m", o.hnsw_m}, {"ef_construction", o.hnsw_ef_construction}, {"ef_search", o.hnsw_ef_search}};
     j["notes"] = notes;
     std::string err;
-    if (!WriteTo(o.json, j.dump(2) + "\n", &err)) {
+    if (!WriteTo(o.json, DumpJson(std::move(j), 2) + "\n", &err)) {
       std::fprintf(stderr, "error: %s\n", err.c_str());
       return kExitFailure;
     }

@@ -1,10 +1,14 @@
 // SPDX-License-Identifier: MIT
 #include "common.h"
 
-#include <cstdio>
-#include <fstream>
+#include <unistd.h>
 
+#include <csignal>
+#include <cstdio>
+
+#include "motif/stream/atomic_file.h"
 #include "motif/stream/motion_file.h"
+#include "motif/stream/utf8.h"
 
 namespace motif::cli {
 
@@ -45,17 +49,52 @@ bool WriteTo(const std::string& path, const std::string& text, std::string* erro
     std::fflush(stdout);
     return true;
   }
-  std::ofstream out(path, std::ios::binary);
-  if (!out) {
-    *error = path + ": cannot open for writing";
-    return false;
-  }
-  out << text;
-  if (!out) {
-    *error = path + ": write failed";
+  if (Status st = stream::WriteFileAtomic(path, text); !st.ok()) {
+    *error = st.error().ToString();
     return false;
   }
   return true;
+}
+
+namespace {
+
+void MakeValidUtf8(nlohmann::ordered_json* j) {
+  if (j->is_string()) {
+    auto& s = j->get_ref<std::string&>();
+    if (!stream::IsValidUtf8(s)) s = stream::ToValidUtf8(s);
+  } else if (j->is_array()) {
+    for (auto& v : *j) MakeValidUtf8(&v);
+  } else if (j->is_object()) {
+    bool keys_valid = true;
+    for (auto it = j->begin(); it != j->end(); ++it) {
+      MakeValidUtf8(&it.value());
+      keys_valid = keys_valid && stream::IsValidUtf8(it.key());
+    }
+    if (keys_valid) return;
+    nlohmann::ordered_json fixed = nlohmann::ordered_json::object();
+    for (auto it = j->begin(); it != j->end(); ++it) fixed[stream::ToValidUtf8(it.key())] = std::move(it.value());
+    *j = std::move(fixed);
+  }
+}
+
+extern "C" void ExitNow(int sig) {
+  stream::RemovePendingTempFile();
+  _exit(128 + sig);
+}
+
+}  // namespace
+
+std::string DumpJson(nlohmann::ordered_json j, int indent) {
+  MakeValidUtf8(&j);
+  return j.dump(indent);
+}
+
+void ExitOnInterrupt() {
+  struct sigaction sa {};
+  sa.sa_handler = ExitNow;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
 }
 
 }  // namespace motif::cli

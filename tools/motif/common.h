@@ -5,6 +5,7 @@
 #include <vector>
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
 #include "motif/motion/clip.h"
 #include "motif/util/result.h"
@@ -19,8 +20,15 @@ inline constexpr int kExitBadInput = 2;  // bad arguments, bad files
 // Prints "error: <file>:<line>: <message>" to stderr and returns kExitBadInput.
 int ReportError(const Error& error);
 int ReportError(const std::string& message);
-// Writes `text` to PATH ('-' = stdout); false with *error set when it cannot.
+// Writes `text` to PATH ('-' = stdout); false with *error set when it cannot. Files are
+// replaced atomically (stream::WriteFileAtomic): a killed run leaves the old file or the new one.
 bool WriteTo(const std::string& path, const std::string& text, std::string* error);
+// The one JSON serialiser of the CLI: every string (and key) goes through stream::ToValidUtf8
+// first, so names and paths that are not UTF-8 never make nlohmann throw. indent -1 = one line.
+std::string DumpJson(nlohmann::ordered_json j, int indent = -1);
+// SIGINT/SIGTERM end the process at once with 130/143, after removing the temporary file of a
+// write in progress: outputs are complete or absent. For commands that write only at the end.
+void ExitOnInterrupt();
 
 // Options shared by every subcommand that reads motion files.
 struct InputOptions {

@@ -41,7 +41,7 @@ int RunInfo(const InfoOptions& opts) {
       j["first_frame"] = c.first_frame_number;
       j["rig"] = rig;
       j["weighted_joints"] = weighted;
-      std::printf("%s\n", j.dump().c_str());
+      std::printf("%s\n", DumpJson(std::move(j)).c_str());
     } else {
       std::string names;
       for (const auto& n : weighted) names += (names.empty() ? "" : " ") + n;

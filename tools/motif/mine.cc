@@ -122,6 +122,7 @@ std::size_t PeakRssBytes() {
 }  // namespace
 
 int RunMine(const MineOptions& opts) {
+  ExitOnInterrupt();
   using Clock = std::chrono::steady_clock;
   const auto t_start = Clock::now();
   auto cfg = MakeDetectorConfig(opts.detector, 120);
@@ -222,7 +223,7 @@ int RunMine(const MineOptions& opts) {
                   {"static_dropped", r.stats.static_dropped},
                   {"index_candidates", r.stats.index.candidates},
                   {"probes", r.stats.probes}};
-    if (!WriteTo(opts.json, j.dump(2) + "\n", &err)) return ReportError(err);
+    if (!WriteTo(opts.json, DumpJson(std::move(j), 2) + "\n", &err)) return ReportError(err);
   }
   if (opts.json != "-" && opts.events != "-") {
     std::printf("motif mine: %zu input%s, %lld frames (%.1f s at %g fps), epsilon %.3f (%s), %.2f s\n",

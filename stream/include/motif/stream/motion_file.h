@@ -16,7 +16,8 @@ struct ReadOptions {
 // Reads a .bvh or .amc file (by extension, case-insensitive) into a Clip.
 Result<Clip> ReadMotionFile(const std::string& path, const ReadOptions& options = {});
 
-// Reads a whole file; an Error (kIo/kNotFound) names the path.
+// Reads a whole regular file; an Error (kIo/kNotFound) names the path. A directory, FIFO,
+// socket or device is an error (a FIFO would block or never end), found without blocking.
 Result<std::string> ReadTextFile(const std::string& path);
 
 }  // namespace motif::stream

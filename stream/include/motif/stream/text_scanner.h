@@ -50,6 +50,14 @@ class TextScanner {
 // a leading dot (".5", "-.5"), exponents; rejects NaN, infinity, trailing junk and out-of-range.
 std::optional<double> ParseDouble(std::string_view token);
 std::optional<long long> ParseInt(std::string_view token);
+// Why a token is not a usable number, for error messages: " (NaN and infinity are not
+// allowed)", " (out of range for a double: N characters)" (e.g. 10,000 digits), " (out of
+// range for a float)", or "" when it is no number at all (or a fine one).
+std::string NumberProblem(std::string_view token);
+
+// 'token' for an error message, cut to 40 bytes + "..." so a megabyte of garbage (or a number
+// of 10,000 digits) cannot bloat the error.
+std::string Quote(std::string_view token);
 
 // Lower-cases ASCII.
 std::string ToLower(std::string_view s);

@@ -47,8 +47,9 @@ const Skeleton& VmcHumanoidSkeleton();          // Unity HumanBodyBones tree, na
 // any Root/Pos or Bone/Pos; the frame ends at the end of the datagram. Bare (unbundled)
 // messages accumulate until a bare /VMC/Ext/OK, which ends the frame if bone data arrived
 // since the last one. A datagram that is not valid OSC, or whose Root/Pos, Bone/Pos or T has
-// too few or wrong-typed ('f' only) arguments, non-finite values or a zero quaternion, is
-// counted in bad_packets and dropped whole (bare messages already pending stay pending).
+// too few or wrong-typed ('f' only) arguments, non-finite values, a position coordinate beyond
+// 1e6 m or a zero quaternion, is counted in bad_packets and dropped whole (bare messages
+// already pending stay pending).
 // Frame output: rotations = the bones' local rotations converted to right-handed (unit
 // quaternions; Hips = root rotation * Hips rotation); root_position = root position + root
 // rotation * Hips position. Bones not received in a frame keep their last value (identity
