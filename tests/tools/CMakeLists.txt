@@ -148,3 +148,12 @@ if(OSCDUMP AND OSCSENDFILE)
 else()
   message(STATUS "liblo-tools (oscdump, oscsendfile) not found: live CLI tests disabled")
 endif()
+
+# Faults and hostile input end to end (issue 15): kills, signals, non-UTF-8 text, hostile files.
+add_executable(motif_fault_cli_tests fault_cli_test.cc)
+target_link_libraries(motif_fault_cli_tests PRIVATE motif::stream GTest::gtest_main nlohmann_json::nlohmann_json
+                      motif_warnings motif_sanitize)
+target_compile_definitions(motif_fault_cli_tests PRIVATE MOTIF_BIN="$<TARGET_FILE:motif>"
+                           MOTIF_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data")
+add_dependencies(motif_fault_cli_tests motif)
+gtest_discover_tests(motif_fault_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "cli;fault" TIMEOUT 300)

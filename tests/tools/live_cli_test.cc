@@ -2,13 +2,6 @@
 // End-to-end loopback tests of `motif replay` -> `motif listen` -> liblo's oscdump, and of
 // liblo's oscsendfile -> `motif listen`. Processes are spawned with posix_spawn; every wait is a
 // poll() with a deadline, every process is stopped by its pid.
-#include <fcntl.h>
-#include <poll.h>
-#include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -23,107 +16,17 @@
 #include <nlohmann/json.hpp>
 
 #include "motif/stream/udp.h"
-
-extern char** environ;
+#include "process.h"
 
 namespace {
 
 using namespace std::chrono_literals;
-using Clock = std::chrono::steady_clock;
+using motif::testing::NumberAfter;
+using motif::testing::Process;
 
 const std::string kMotif = MOTIF_BIN;
 const std::string kData = MOTIF_TEST_DATA;
 constexpr std::int64_t kTake1 = 506, kTotal = 1052;  // charleston1 + charleston2 frames
-
-class Process {
- public:
-  explicit Process(const std::vector<std::string>& argv) {
-    int out[2], err[2];
-    if (pipe(out) != 0 || pipe(err) != 0) return;
-    posix_spawn_file_actions_t fa;
-    posix_spawn_file_actions_init(&fa);
-    posix_spawn_file_actions_adddup2(&fa, out[1], 1);
-    posix_spawn_file_actions_adddup2(&fa, err[1], 2);
-    posix_spawn_file_actions_addclose(&fa, out[0]);
-    posix_spawn_file_actions_addclose(&fa, err[0]);
-    std::vector<char*> args;
-    for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-    args.push_back(nullptr);
-    if (posix_spawnp(&pid_, args[0], &fa, nullptr, args.data(), environ) != 0) pid_ = -1;
-    posix_spawn_file_actions_destroy(&fa);
-    close(out[1]);
-    close(err[1]);
-    out_fd_ = out[0];
-    err_fd_ = err[0];
-    fcntl(out_fd_, F_SETFL, O_NONBLOCK);
-    fcntl(err_fd_, F_SETFL, O_NONBLOCK);
-  }
-  ~Process() {
-    if (pid_ > 0 && !exited_) {
-      kill(pid_, SIGKILL);
-      waitpid(pid_, nullptr, 0);
-    }
-    if (out_fd_ >= 0) close(out_fd_);
-    if (err_fd_ >= 0) close(err_fd_);
-  }
-  bool ok() const { return pid_ > 0; }
-  pid_t pid() const { return pid_; }
-  const std::string& out() const { return out_; }
-  const std::string& err() const { return err_; }
-
-  // Reads output until pred() holds or the deadline passes; true if pred() held.
-  bool ReadUntil(const std::function<bool()>& pred, std::chrono::milliseconds timeout) {
-    const auto deadline = Clock::now() + timeout;
-    while (!pred()) {
-      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now());
-      if (left.count() <= 0) return false;
-      if (!Pump(static_cast<int>(std::min<std::int64_t>(left.count(), 100)))) {
-        if (pred()) return true;
-        if (exited_) return false;
-      }
-    }
-    return true;
-  }
-  // Waits for exit (reading all output); -1 on timeout (the process is then killed).
-  int Wait(std::chrono::milliseconds timeout) {
-    const auto deadline = Clock::now() + timeout;
-    while (!exited_ && Clock::now() < deadline) {
-      Pump(50);
-      int status = 0;
-      if (waitpid(pid_, &status, WNOHANG) == pid_) {
-        exited_ = true;
-        code_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-      }
-    }
-    if (!exited_) return -1;
-    while (Pump(0)) {
-    }
-    return code_;
-  }
-
- private:
-  // One poll() round; false if nothing was read.
-  bool Pump(int timeout_ms) {
-    pollfd fds[2] = {{out_fd_, POLLIN, 0}, {err_fd_, POLLIN, 0}};
-    if (poll(fds, 2, timeout_ms) <= 0) return false;
-    bool any = false;
-    char buf[65536];
-    for (int i = 0; i < 2; ++i) {
-      if ((fds[i].revents & (POLLIN | POLLHUP)) == 0) continue;
-      const ssize_t n = read(fds[i].fd, buf, sizeof buf);
-      if (n > 0) {
-        (i == 0 ? out_ : err_).append(buf, static_cast<std::size_t>(n));
-        any = true;
-      }
-    }
-    return any;
-  }
-  pid_t pid_ = -1;
-  int out_fd_ = -1, err_fd_ = -1;
-  std::string out_, err_;
-  bool exited_ = false;
-  int code_ = -1;
-};
 
 std::filesystem::path TempPath(const std::string& name) {
   return std::filesystem::temp_directory_path() /
@@ -156,17 +59,6 @@ std::unique_ptr<Process> StartOscdump(std::uint16_t* port) {
     if (ready) return p;
   }
   return nullptr;
-}
-
-// The number right after `prefix` in `text`, or -1. (No std::regex: GCC 12 warns inside it
-// under ASan, a false positive that -Werror turns into an error.)
-long long NumberAfter(const std::string& text, const std::string& prefix) {
-  const std::size_t at = text.find(prefix);
-  if (at == std::string::npos) return -1;
-  const char* p = text.c_str() + at + prefix.size();
-  char* end = nullptr;
-  const long long v = std::strtoll(p, &end, 10);
-  return end == p ? -1 : v;
 }
 
 std::uint16_t ListeningPort(Process& listen) {
