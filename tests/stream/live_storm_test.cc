@@ -1,7 +1,10 @@
 // SPDX-License-Identifier: MIT
-// The live runner over real UDP with the VMC decoder: a clean feed, and a storm of 100,000
-// malformed datagrams interleaved with it. Loopback, ephemeral ports, bounded waits.
+// The live runner over real UDP with the VMC decoder: a clean feed, and a storm of junk
+// datagrams of every kind interleaved with it (20,000 in ctest; MOTIF_STORM_JUNK=100000 for the
+// README's run). Loopback, ephemeral ports, bounded waits.
 #include <cmath>
+#include <cstdlib>
+#include <limits>
 #include <cstring>
 #include <fstream>
 #include <random>
@@ -85,61 +88,6 @@ std::unique_ptr<LiveRunner> StartVmcRunner(Collector* c, bool inline_when_idle =
   return std::move(r).value();
 }
 
-// Malformed datagrams of several kinds; none of them is valid VMC.
-class Storm {
- public:
-  explicit Storm(std::vector<std::uint8_t> valid) : valid_(std::move(valid)), rng_(42) {}
-  const std::vector<std::uint8_t>& Next() {
-    out_.clear();
-    int kind = static_cast<int>(n_ % 6);
-    if (kind == 5 && (n_ / 6) % 10 != 0) kind = 0;  // 60 KB datagrams: one in 60
-    ++n_;
-    std::uniform_int_distribution<int> byte(0, 255);
-    switch (kind) {
-      case 0: {  // random bytes, never starting like a message ('/') or a bundle ('#')
-        const std::size_t len = std::uniform_int_distribution<std::size_t>(1, 300)(rng_);
-        for (std::size_t i = 0; i < len; ++i) out_.push_back(static_cast<std::uint8_t>(byte(rng_)));
-        if (out_[0] == '/' || out_[0] == '#') out_[0] = 0x7f;
-        break;
-      }
-      case 1: {  // a real frame bundle cut short (never on a 4-byte boundary)
-        std::size_t len = std::uniform_int_distribution<std::size_t>(1, valid_.size() - 1)(rng_);
-        if (len % 4 == 0) --len;
-        out_.assign(valid_.begin(), valid_.begin() + static_cast<std::ptrdiff_t>(len));
-        break;
-      }
-      case 2: {  // wrong type tags: ints where VMC sends floats
-        osc::Writer w(&out_);
-        w.BeginMessage("/VMC/Ext/Bone/Pos").String("Hips");
-        for (int i = 0; i < 7; ++i) w.Int(i);
-        w.EndMessage();
-        break;
-      }
-      case 3: {  // too few arguments
-        osc::Writer(&out_).BeginMessage("/VMC/Ext/Root/Pos").String("root").Float(1).Float(2).EndMessage();
-        break;
-      }
-      case 4: {  // absurd element size inside a bundle
-        osc::Writer(&out_).BeginBundle(1).BeginMessage("/VMC/Ext/T").Float(1).EndMessage().EndBundle();
-        out_[16] = 0x7f;  // the element's int32 size -> ~2 GB
-        out_[17] = 0xff;
-        break;
-      }
-      case 5: {  // a huge datagram: a bundle header then 60 KB of garbage
-        osc::Writer(&out_).BeginBundle(1).EndBundle();
-        for (int i = 0; i < 60000; ++i) out_.push_back(static_cast<std::uint8_t>(byte(rng_)));
-        break;
-      }
-    }
-    return out_;
-  }
-
- private:
-  std::vector<std::uint8_t> valid_, out_;
-  std::mt19937 rng_;
-  std::int64_t n_ = 0;
-};
-
 bool SameEvent(const MotifEvent& a, const MotifEvent& b) {
   return a.type == b.type && a.frame == b.frame && a.group == b.group && a.start == b.start &&
          a.end == b.end && a.match_start == b.match_start && a.match_end == b.match_end &&
@@ -213,45 +161,224 @@ TEST(LiveVmc, ReplayOverUdpFindsAnOnsetInTake2) {
   EXPECT_TRUE(c.OnsetInTake2());
 }
 
-TEST(LiveVmc, StormOfMalformedDatagramsIsCountedAndTheMotifStillFound) {
-  constexpr std::int64_t kStorm = 100000;
-  const std::vector<Clip> takes = Takes();
-  auto enc = VmcEncoder::Create(takes[0].skeleton);
-  ASSERT_TRUE(enc.ok());
-  Collector c;
-  auto runner = StartVmcRunner(&c);
-  const std::uint16_t port = runner->local_port();
-  auto tx = UdpSender::Open(Endpoint{"127.0.0.1", port});
-  ASSERT_TRUE(tx.ok());
-  std::vector<std::uint8_t> d;
-  enc->EncodeFrame(takes[0], 0, 0, &d);
-  Storm storm(d);
-  std::int64_t k = 0, bad_sent = 0, sent = 0;
-  for (const Clip& clip : takes) {
-    for (std::size_t f = 0; f < clip.frame_count(); ++f, ++k) {
-      enc->EncodeFrame(clip, f, static_cast<double>(k) / 120, &d);
-      ASSERT_TRUE((*tx)->Send(d));
-      ++sent;
-      const std::int64_t until = (k + 1) * kStorm / kTotal;  // ~95 bad datagrams per frame
-      for (; bad_sent < until; ++bad_sent, ++sent) ASSERT_TRUE((*tx)->Send(storm.Next()));
-      ASSERT_TRUE(WaitFor([&] { return runner->stats().udp.datagrams >= sent - 2000 ||
-                                       runner->stats().udp.datagrams + KernelDrops(port) >= sent - 500; }, 10s))
-          << "receiver stalled at " << runner->stats().udp.datagrams << " of " << sent;
+// Junk datagrams of every kind the issue lists, each with the counter it must land in.
+class Junk {
+ public:
+  enum Counter { kBad, kIgnored, kDuplicate, kReordered };
+  struct Datagram {
+    const std::vector<std::uint8_t>* bytes;
+    Counter counter;
+  };
+  static constexpr int kKinds = 14;
+
+  // `frame` = the valid frame datagrams sent so far (the last one is frame.back()).
+  Datagram Next(const std::vector<std::vector<std::uint8_t>>& frames, double t) {
+    out_.clear();
+    const int kind = NextKind(frames.size());
+    std::uniform_int_distribution<int> byte(0, 255);
+    const std::vector<std::uint8_t>& last = frames.back();
+    auto bone = [&](float px, float qx, float qw) {  // a bundle that would be a frame, stamped t + half a step
+      osc::Writer w(&out_);
+      w.BeginBundle(1).BeginMessage("/VMC/Ext/Bone/Pos").String("Hips").Float(px).Float(1).Float(0);
+      w.Float(qx).Float(0).Float(0).Float(qw).EndMessage();
+      w.BeginMessage("/VMC/Ext/T").Float(static_cast<float>(t + 0.5 / 120)).EndMessage().EndBundle();
+    };
+    switch (kind) {
+      case 0: {  // random bytes, never starting like a message ('/') or a bundle ('#')
+        const std::size_t len = std::uniform_int_distribution<std::size_t>(1, 300)(rng_);
+        for (std::size_t i = 0; i < len; ++i) out_.push_back(static_cast<std::uint8_t>(byte(rng_)));
+        if (out_[0] == '/' || out_[0] == '#') out_[0] = 0x7f;
+        break;
+      }
+      case 1: {  // a real frame bundle cut short (never on a 4-byte boundary)
+        std::size_t len = std::uniform_int_distribution<std::size_t>(1, last.size() - 1)(rng_);
+        if (len % 4 == 0) --len;
+        out_.assign(last.begin(), last.begin() + static_cast<std::ptrdiff_t>(len));
+        break;
+      }
+      case 2: {  // wrong type tags: ints where VMC sends floats
+        osc::Writer w(&out_);
+        w.BeginBundle(1).BeginMessage("/VMC/Ext/Bone/Pos").String("Hips");
+        for (int i = 0; i < 7; ++i) w.Int(i);
+        w.EndMessage().EndBundle();
+        break;
+      }
+      case 3:  // too few arguments
+        osc::Writer(&out_).BeginMessage("/VMC/Ext/Root/Pos").String("root").Float(1).Float(2).EndMessage();
+        break;
+      case 4:  // oversized: an element claiming ~2 GB inside a bundle
+        osc::Writer(&out_).BeginBundle(1).BeginMessage("/VMC/Ext/T").Float(1).EndMessage().EndBundle();
+        out_[16] = 0x7f;
+        out_[17] = 0xff;
+        break;
+      case 5:  // oversized: a bundle header then 60 KB of garbage
+        osc::Writer(&out_).BeginBundle(1).EndBundle();
+        for (int i = 0; i < 60000; ++i) out_.push_back(static_cast<std::uint8_t>(byte(rng_)));
+        break;
+      case 6:  // oversized: a type tag string of 4,000 floats and no data for them
+        osc::Writer(&out_).BeginMessage("/VMC/Ext/Bone/Pos").EndMessage();
+        out_.resize(20);  // "/VMC/Ext/Bone/Pos\0\0\0" then the tags
+        out_.push_back(',');
+        out_.insert(out_.end(), 4000, 'f');
+        out_.resize((out_.size() + 4) / 4 * 4, 0);
+        break;
+      case 7:
+        bone(0, std::nanf(""), 1);  // NaN
+        break;
+      case 8:
+        bone(std::numeric_limits<float>::infinity(), 0, 1);  // inf
+        break;
+      case 9:  // huge: a position of 1e30 m, or a quaternion whose norm overflows
+        if (rng_() % 2) {
+          bone(1e30f, 0, 1);
+        } else {
+          bone(0, 3e38f, 3e38f);
+        }
+        break;
+      case 10: {  // bundles nested 9 to 40 deep around a valid bone message
+        osc::Writer(&out_).BeginMessage("/VMC/Ext/Bone/Pos").String("Hips").Float(0).Float(1).Float(0)
+            .Float(0).Float(0).Float(0).Float(1).EndMessage();
+        const int depth = std::uniform_int_distribution<int>(osc::kMaxBundleDepth + 1, 40)(rng_);
+        for (int d = 0; d < depth; ++d) {
+          std::vector<std::uint8_t> outer = {'#', 'b', 'u', 'n', 'd', 'l', 'e', 0, 0, 0, 0, 0, 0, 0, 0, 1};
+          const auto n = static_cast<std::uint32_t>(out_.size());
+          for (int sh = 24; sh >= 0; sh -= 8) outer.push_back(static_cast<std::uint8_t>(n >> sh));
+          outer.insert(outer.end(), out_.begin(), out_.end());
+          out_.swap(outer);
+        }
+        break;
+      }
+      case 11:  // well-formed, unknown address: ignored, not bad
+        osc::Writer(&out_).BeginMessage("/VMC/Ext/Blend/Val").String("Joy").Float(1).EndMessage();
+        return {&out_, kIgnored};
+      case 12:  // the last frame again: same time stamp
+        return {&last, kDuplicate};
+      case 13:  // a frame from two steps back: an older time stamp
+        return {&frames[frames.size() - 3], kReordered};
+    }
+    return {&out_, kBad};
+  }
+
+ private:
+  int NextKind(std::size_t frames_sent) {
+    for (;;) {
+      int kind = static_cast<int>(n_++ % kKinds);
+      if (kind == 5 && (n_ / kKinds) % 10 != 0) kind = 0;  // 60 KB datagrams: one in 140
+      if (kind == 13 && frames_sent < 3) continue;
+      return kind;
     }
   }
-  ASSERT_EQ(bad_sent, kStorm);
-  ASSERT_TRUE(WaitFor([&] { return runner->stats().udp.datagrams + KernelDrops(port) >= sent; }, 10s));
-  const std::int64_t drops = KernelDrops(port);
+
+  std::vector<std::uint8_t> out_;
+  std::mt19937 rng_{42};
+  std::int64_t n_ = 0;
+};
+
+struct StormRun {
+  Collector collector;
+  LiveStats stats;
+  std::int64_t junk[4] = {0, 0, 0, 0};  // sent, per Junk::Counter
+  std::int64_t kernel_drops = 0;
+  double seconds = 0;
+};
+
+// Both takes as VMC frames at 120 Hz stream time with `junk` junk datagrams spread between them,
+// at most 20,000 junk datagrams/s. Flow control (at most 256 datagrams or 1 MB in flight, from the
+// receiver's own counters) keeps the socket buffer from overflowing, so no valid frame is lost.
+void RunStorm(std::int64_t junk, StormRun* run) {
+  const std::vector<Clip> takes = Takes();
+  auto enc = VmcEncoder::Create(takes[0].skeleton);
+  MOTIF_CHECK(enc.ok(), "encoder");
+  auto runner = StartVmcRunner(&run->collector);
+  const std::uint16_t port = runner->local_port();
+  auto tx = UdpSender::Open(Endpoint{"127.0.0.1", port});
+  MOTIF_CHECK(tx.ok(), "sender");
+  std::int64_t sent = 0, sent_bytes = 0;
+  auto send = [&](const std::vector<std::uint8_t>& d) {
+    MOTIF_CHECK((*tx)->Send(d), "send");
+    ++sent;
+    sent_bytes += static_cast<std::int64_t>(d.size());
+    if (sent % 64 != 0) return;
+    const bool in_time = WaitFor([&] {
+      const UdpReceiverStats u = runner->stats().udp;
+      return sent - u.datagrams <= 256 && sent_bytes - u.bytes <= (1 << 20);
+    }, 10s);
+    MOTIF_CHECK(in_time, "receiver stalled");
+  };
+  Junk gen;
+  std::vector<std::vector<std::uint8_t>> frames;
+  const auto start = std::chrono::steady_clock::now();
+  std::int64_t k = 0, junk_sent = 0;
+  for (const Clip& clip : takes) {
+    for (std::size_t f = 0; f < clip.frame_count(); ++f, ++k) {
+      const double t = static_cast<double>(k) / 120;
+      frames.emplace_back();
+      enc->EncodeFrame(clip, f, t, &frames.back());
+      send(frames.back());
+      for (const std::int64_t until = (k + 1) * junk / kTotal; junk_sent < until; ++junk_sent) {
+        // Rate cap, not synchronisation: nothing depends on the timing.
+        std::this_thread::sleep_until(start + std::chrono::microseconds(junk_sent * 50));
+        const Junk::Datagram d = gen.Next(frames, t);
+        send(*d.bytes);
+        ++run->junk[d.counter];
+      }
+    }
+  }
+  MOTIF_CHECK(WaitFor([&] {
+    const LiveStats s = runner->stats();
+    return s.udp.datagrams + s.udp.truncated >= sent && s.queued == 0 && s.frames == s.frames_in;
+  }, 20s), "datagrams missing");
+  run->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  run->kernel_drops = KernelDrops(port);
   runner->Stop();
-  const LiveStats s = runner->stats();
-  std::printf("storm: %lld datagrams received, %lld bad, %lld kernel drops, %lld frames, %lld onsets\n",
-              static_cast<long long>(s.udp.datagrams), static_cast<long long>(s.decoder.bad_packets),
-              static_cast<long long>(drops), static_cast<long long>(s.frames), static_cast<long long>(s.onsets));
-  EXPECT_GE(s.decoder.bad_packets, kStorm - drops);
-  EXPECT_LE(s.decoder.bad_packets, kStorm);
-  EXPECT_GE(s.frames, kTotal - drops);
+  run->stats = runner->stats();
+}
+
+std::int64_t StormSize() {
+  const char* env = std::getenv("MOTIF_STORM_JUNK");  // the README's run: 100000
+  return env != nullptr ? std::atoll(env) : 20000;
+}
+
+// A valid feed mixed with junk of every kind: no valid frame lost, each junk datagram in its
+// own counter, and the very events of the clean feed.
+TEST(LiveVmc, StormOfJunkLosesNoFrameCountsEveryPacketAndChangesNoEvent) {
+  StormRun clean, storm;
+  RunStorm(0, &clean);
+  const std::int64_t junk = StormSize();
+  RunStorm(junk, &storm);
+  const LiveStats& c = clean.stats;
+  const LiveStats& s = storm.stats;
+  std::printf("storm: %lld junk datagrams in %.2f s (%.0f/s; bad %lld, ignored %lld, duplicate %lld, "
+              "reordered %lld), %lld frames, %lld events, kernel drops %lld\n",
+              static_cast<long long>(junk), storm.seconds, static_cast<double>(junk) / storm.seconds,
+              static_cast<long long>(storm.junk[Junk::kBad]), static_cast<long long>(storm.junk[Junk::kIgnored]),
+              static_cast<long long>(storm.junk[Junk::kDuplicate]), static_cast<long long>(storm.junk[Junk::kReordered]),
+              static_cast<long long>(s.frames), static_cast<long long>(storm.collector.events.size()),
+              static_cast<long long>(storm.kernel_drops));
+  EXPECT_EQ(storm.junk[0] + storm.junk[1] + storm.junk[2] + storm.junk[3], junk);
+  for (int counter = 0; counter < 4; ++counter) EXPECT_GT(storm.junk[counter], 0) << counter;
+  // Nothing lost on the way, nothing lost in the runner.
+  EXPECT_EQ(storm.kernel_drops, 0);
+  EXPECT_EQ(s.udp.truncated, 0);
+  EXPECT_EQ(s.udp.datagrams, kTotal + junk);
+  EXPECT_EQ(s.frames, kTotal);
   EXPECT_EQ(s.dropped, 0);
-  EXPECT_TRUE(c.OnsetInTake2());
+  // Every junk datagram in its counter.
+  EXPECT_EQ(c.decoder.bad_packets, 0);
+  EXPECT_EQ(s.decoder.bad_packets, storm.junk[Junk::kBad]);
+  EXPECT_EQ(s.decoder.ignored_messages, c.decoder.ignored_messages + storm.junk[Junk::kIgnored]);
+  EXPECT_EQ(s.decoder.duplicates, c.decoder.duplicates + storm.junk[Junk::kDuplicate]);
+  EXPECT_EQ(s.decoder.reordered, c.decoder.reordered + storm.junk[Junk::kReordered]);
+  EXPECT_EQ(s.decoder.gaps, c.decoder.gaps);
+  EXPECT_EQ(s.decoder.frames, kTotal);
+  EXPECT_EQ(s.fps, 120);
+  // The same events, in the same order.
+  ASSERT_FALSE(clean.collector.events.empty());
+  EXPECT_TRUE(clean.collector.OnsetInTake2());
+  ASSERT_EQ(storm.collector.events.size(), clean.collector.events.size());
+  for (std::size_t i = 0; i < clean.collector.events.size(); ++i) {
+    EXPECT_TRUE(SameEvent(storm.collector.events[i], clean.collector.events[i])) << i;
+  }
 }
 
 }  // namespace
