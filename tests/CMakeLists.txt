@@ -34,6 +34,12 @@ if(MOTIF_BUILD_STREAM)
   target_link_libraries(motif_stream_alloc_tests PRIVATE motif::stream motif_test_support GTest::gtest_main
                         motif_warnings motif_sanitize)
   gtest_discover_tests(motif_stream_alloc_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS stream)
+  # Live runner soak (scripts/soak.sh runs 10 million frames); ctest runs a short one.
+  add_executable(motif_live_soak bench/live_soak.cc)
+  target_link_libraries(motif_live_soak PRIVATE motif::stream motif_warnings motif_sanitize)
+  target_compile_definitions(motif_live_soak PRIVATE MOTIF_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  add_test(NAME soak.live_reduced COMMAND motif_live_soak --frames 120000 --window 120 --every 30000)
+  set_tests_properties(soak.live_reduced PROPERTIES LABELS stream TIMEOUT 300)
 endif()
 
 if(MOTIF_BUILD_TOOLS)
