@@ -8,66 +8,51 @@
 
 #include <chrono>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
 #include <thread>
 
 #include <gtest/gtest.h>
+
+#include "support/temp_dir.h"
 
 namespace motif::stream {
 namespace {
 
 namespace fs = std::filesystem;
 
-struct TempDir {
-  fs::path path = fs::temp_directory_path() / ("motif_atomic_" + std::to_string(getpid()) + "_" +
-                                                ::testing::UnitTest::GetInstance()->current_test_info()->name());
-  TempDir() {
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~TempDir() { fs::remove_all(path); }
-  int TempFiles() const {
-    int n = 0;
-    for (const auto& e : fs::directory_iterator(path)) n += e.path().filename().string().find(".tmp.") != std::string::npos;
-    return n;
-  }
+using motif::testing::ReadFile;
+
+// One folder per test, named after it.
+struct TestDir : motif::testing::TempDir {
+  TestDir() : TempDir(std::string("atomic_") + ::testing::UnitTest::GetInstance()->current_test_info()->name()) {}
 };
 
-std::string Read(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 TEST(AtomicFile, CreatesAndReplacesWithoutLeavingTemporaries) {
-  TempDir dir;
+  TestDir dir;
   const fs::path out = dir.path / "out.json";
   ASSERT_TRUE(WriteFileAtomic(out.string(), "first").ok());
-  EXPECT_EQ(Read(out), "first");
+  EXPECT_EQ(ReadFile(out), "first");
   ASSERT_TRUE(WriteFileAtomic(out.string(), "second, longer").ok());
-  EXPECT_EQ(Read(out), "second, longer");
+  EXPECT_EQ(ReadFile(out), "second, longer");
   ASSERT_TRUE(WriteFileAtomic(out.string(), "").ok());
-  EXPECT_EQ(Read(out), "");
+  EXPECT_EQ(ReadFile(out), "");
   EXPECT_EQ(dir.TempFiles(), 0);
 }
 
 TEST(AtomicFile, SymlinkStaysALinkAndDevicesAreWrittenInPlace) {
-  TempDir dir;
+  TestDir dir;
   const fs::path target = dir.path / "target.json", link = dir.path / "link.json";
   ASSERT_TRUE(WriteFileAtomic(target.string(), "old").ok());
   fs::create_symlink(target, link);
   ASSERT_TRUE(WriteFileAtomic(link.string(), "new").ok());
   EXPECT_TRUE(fs::is_symlink(link));
-  EXPECT_EQ(Read(target), "new");
+  EXPECT_EQ(ReadFile(target), "new");
   ASSERT_TRUE(WriteFileAtomic("/dev/null", "nothing").ok());
   EXPECT_TRUE(fs::is_character_file("/dev/null"));
 }
 
 TEST(AtomicFile, ErrorsNameThePath) {
-  TempDir dir;
+  TestDir dir;
   const auto missing = WriteFileAtomic((dir.path / "no" / "such" / "out.json").string(), "x");
   ASSERT_FALSE(missing.ok());
   EXPECT_EQ(missing.error().code, ErrorCode::kIo);
@@ -81,7 +66,7 @@ TEST(AtomicFile, ErrorsNameThePath) {
 // would have truncated it by then; the test waits for the temporary file, so it also fails if
 // there is none.)
 TEST(AtomicFile, KilledWriterLeavesTheOldFile) {
-  TempDir dir;
+  TestDir dir;
   const fs::path out = dir.path / "out.json";
   ASSERT_TRUE(WriteFileAtomic(out.string(), "old").ok());
   const std::string big(std::size_t{64} << 20, 'x');
@@ -101,7 +86,7 @@ TEST(AtomicFile, KilledWriterLeavesTheOldFile) {
   int status = 0;
   waitpid(child, &status, 0);
   ASSERT_TRUE(seen) << "no temporary file appeared";
-  const std::string now = Read(out);
+  const std::string now = ReadFile(out);
   EXPECT_TRUE(now == "old" || now == big) << now.size() << " bytes";
 }
 

@@ -137,12 +137,17 @@ find_program(OSCDUMP oscdump)
 find_program(OSCSENDFILE oscsendfile)
 find_package(GTest REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
-add_executable(motif_live_cli_tests live_cli_test.cc)
-target_link_libraries(motif_live_cli_tests PRIVATE motif::stream GTest::gtest_main nlohmann_json::nlohmann_json
-                      motif_warnings motif_sanitize)
-target_compile_definitions(motif_live_cli_tests PRIVATE MOTIF_BIN="$<TARGET_FILE:motif>"
-                           MOTIF_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data")
-add_dependencies(motif_live_cli_tests motif)
+# gtest binaries that run the real `motif` binary.
+function(motif_cli_gtest name source)
+  add_executable(${name} ${source})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  target_link_libraries(${name} PRIVATE motif::stream GTest::gtest_main nlohmann_json::nlohmann_json
+                        motif_warnings motif_sanitize)
+  target_compile_definitions(${name} PRIVATE MOTIF_BIN="$<TARGET_FILE:motif>"
+                             MOTIF_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data")
+  add_dependencies(${name} motif)
+endfunction()
+motif_cli_gtest(motif_live_cli_tests live_cli_test.cc)
 if(OSCDUMP AND OSCSENDFILE)
   gtest_discover_tests(motif_live_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "cli;live" TIMEOUT 60)
 else()
@@ -150,10 +155,5 @@ else()
 endif()
 
 # Faults and hostile input end to end (issue 15): kills, signals, non-UTF-8 text, hostile files.
-add_executable(motif_fault_cli_tests fault_cli_test.cc)
-target_link_libraries(motif_fault_cli_tests PRIVATE motif::stream GTest::gtest_main nlohmann_json::nlohmann_json
-                      motif_warnings motif_sanitize)
-target_compile_definitions(motif_fault_cli_tests PRIVATE MOTIF_BIN="$<TARGET_FILE:motif>"
-                           MOTIF_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data")
-add_dependencies(motif_fault_cli_tests motif)
+motif_cli_gtest(motif_fault_cli_tests fault_cli_test.cc)
 gtest_discover_tests(motif_fault_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "cli;fault" TIMEOUT 300)

@@ -21,6 +21,7 @@
 #include "motif/stream/osc.h"
 #include "motif/stream/udp.h"
 #include "process.h"
+#include "support/temp_dir.h"
 
 namespace {
 
@@ -28,37 +29,12 @@ namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 using motif::testing::NumberAfter;
 using motif::testing::Process;
+using motif::testing::ReadFile;
+using motif::testing::TempDir;
+using motif::testing::WriteFile;
 
 const std::string kMotif = MOTIF_BIN;
 const std::string kData = MOTIF_TEST_DATA;
-
-// A fresh folder per test; `name` may hold any bytes.
-struct TempDir {
-  fs::path path;
-  explicit TempDir(const std::string& name)
-      : path(fs::temp_directory_path() / ("motif_fault_" + std::to_string(getpid()) + "_" + name)) {
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~TempDir() { fs::remove_all(path); }
-  std::vector<std::string> Names() const {
-    std::vector<std::string> out;
-    for (const auto& e : fs::directory_iterator(path)) out.push_back(e.path().filename().string());
-    return out;
-  }
-};
-
-std::string ReadFile(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-void WriteFile(const fs::path& p, const std::string& text) {
-  std::ofstream out(p, std::ios::binary);
-  out << text;
-}
 
 // True once the process has a handler for `sig` (the SigCgt mask of /proc/PID/status).
 bool CatchesSignal(pid_t pid, int sig) {

@@ -89,12 +89,14 @@ std::string DumpJson(nlohmann::ordered_json j, int indent) {
   return j.dump(indent);
 }
 
-void ExitOnInterrupt() {
+void OnInterrupt(void (*handler)(int)) {
   struct sigaction sa {};
-  sa.sa_handler = ExitNow;
+  sa.sa_handler = handler;
   sigemptyset(&sa.sa_mask);
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
 }
+
+void ExitOnInterrupt() { OnInterrupt(ExitNow); }
 
 }  // namespace motif::cli

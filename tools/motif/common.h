@@ -29,6 +29,8 @@ std::string DumpJson(nlohmann::ordered_json j, int indent = -1);
 // SIGINT/SIGTERM end the process at once with 130/143, after removing the temporary file of a
 // write in progress: outputs are complete or absent. For commands that write only at the end.
 void ExitOnInterrupt();
+// Installs `handler` (async-signal-safe) for SIGINT and SIGTERM.
+void OnInterrupt(void (*handler)(int));
 
 // Options shared by every subcommand that reads motion files.
 struct InputOptions {

@@ -25,14 +25,6 @@ namespace {
 volatile std::sig_atomic_t g_signal = 0;
 extern "C" void OnSignal(int sig) { g_signal = sig; }
 
-void InstallSignalHandlers() {
-  struct sigaction sa {};
-  sa.sa_handler = OnSignal;
-  sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
-}
-
 // Default host for a bare PORT: every IPv4 interface, as VMC marionettes listen.
 constexpr const char* kListenHost = "0.0.0.0";
 
@@ -154,7 +146,7 @@ int RunListen(const ListenOptions& o) {
   if (o.jsonl.empty() && o.osc_out.empty()) {
     std::fprintf(stderr, "motif listen: no --osc-out or --jsonl: events are only counted\n");
   }
-  InstallSignalHandlers();
+  OnInterrupt(OnSignal);
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
   (*runner)->Start();
