@@ -1,15 +1,14 @@
 // SPDX-License-Identifier: MIT
 #include "common.h"
 
-#include <cerrno>
-#include <cstdio>
-#include <cstring>
-#include <fstream>
-
-#include <sys/stat.h>
 #include <unistd.h>
 
+#include <csignal>
+#include <cstdio>
+
+#include "motif/stream/atomic_file.h"
 #include "motif/stream/motion_file.h"
+#include "motif/stream/utf8.h"
 
 namespace motif::cli {
 
@@ -50,48 +49,56 @@ bool WriteTo(const std::string& path, const std::string& text, std::string* erro
     std::fflush(stdout);
     return true;
   }
-  std::ofstream out(path, std::ios::binary);
-  if (!out) {
-    *error = path + ": cannot open for writing";
-    return false;
+  return WriteFileAtomically(path, text, error);
+}
+
+void MakeJsonValidUtf8(nlohmann::ordered_json* j) {
+  if (j->is_string()) {
+    auto& s = j->get_ref<std::string&>();
+    if (!stream::IsValidUtf8(s)) s = stream::ToValidUtf8(s);
+  } else if (j->is_array()) {
+    for (auto& v : *j) MakeJsonValidUtf8(&v);
+  } else if (j->is_object()) {
+    bool keys_valid = true;
+    for (auto it = j->begin(); it != j->end(); ++it) {
+      MakeJsonValidUtf8(&it.value());
+      keys_valid = keys_valid && stream::IsValidUtf8(it.key());
+    }
+    if (keys_valid) return;
+    nlohmann::ordered_json fixed = nlohmann::ordered_json::object();
+    for (auto it = j->begin(); it != j->end(); ++it) fixed[stream::ToValidUtf8(it.key())] = std::move(it.value());
+    *j = std::move(fixed);
   }
-  out << text;
-  if (!out) {
-    *error = path + ": write failed";
-    return false;
-  }
-  return true;
 }
 
 bool WriteFileAtomically(const std::string& path, const std::string& text, std::string* error) {
-  std::string tmp = path + ".tmp-XXXXXX";
-  const int fd = ::mkstemp(tmp.data());
-  if (fd < 0) {
-    *error = path + ": cannot open for writing (" + std::strerror(errno) + ")";
-    return false;
-  }
-  int failure = 0;  // errno of the first failing step
-  std::size_t done = 0;
-  while (done < text.size() && failure == 0) {
-    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
-    if (n > 0) {
-      done += static_cast<std::size_t>(n);
-    } else if (n == 0 || errno != EINTR) {
-      failure = n == 0 ? EIO : errno;
-    }
-  }
-  // mkstemp creates 0600; the result is an ordinary file (0666 less the umask).
-  const mode_t mask = ::umask(0);
-  ::umask(mask);
-  if (failure == 0 && ::fchmod(fd, 0666 & ~mask) != 0) failure = errno;
-  if (::close(fd) != 0 && failure == 0) failure = errno;
-  if (failure == 0 && ::rename(tmp.c_str(), path.c_str()) != 0) failure = errno;
-  if (failure != 0) {
-    ::unlink(tmp.c_str());
-    *error = path + ": write failed (" + std::strerror(failure) + ")";
-    return false;
-  }
-  return true;
+  const Status st = stream::WriteFileAtomic(path, text);
+  if (!st.ok()) *error = st.error().ToString();
+  return st.ok();
 }
+
+namespace {
+
+extern "C" void ExitNow(int sig) {
+  stream::RemovePendingTempFile();
+  _exit(128 + sig);
+}
+
+}  // namespace
+
+std::string DumpJson(nlohmann::ordered_json j, int indent) {
+  MakeJsonValidUtf8(&j);
+  return j.dump(indent);
+}
+
+void OnInterrupt(void (*handler)(int)) {
+  struct sigaction sa {};
+  sa.sa_handler = handler;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
+void ExitOnInterrupt() { OnInterrupt(ExitNow); }
 
 }  // namespace motif::cli

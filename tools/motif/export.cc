@@ -198,7 +198,7 @@ Result<std::vector<ExportedClip>> ExportMotifs(const Json& doc, std::span<const 
                                    {"fps", clips[in].fps}});
     }
   }
-  if (!WriteFileAtomically((fs::path(dir) / "motifs.json").string(), manifest.dump(2) + "\n", &err)) return fail(err);
+  if (!WriteFileAtomically((fs::path(dir) / "motifs.json").string(), DumpJson(std::move(manifest), 2) + "\n", &err)) return fail(err);
   return written;
 }
 

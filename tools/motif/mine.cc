@@ -127,6 +127,7 @@ std::size_t PeakRssBytes() {
 }  // namespace
 
 int RunMine(const MineOptions& opts) {
+  ExitOnInterrupt();
   using Clock = std::chrono::steady_clock;
   const auto t_start = Clock::now();
   auto cfg = MakeDetectorConfig(opts.detector, 120);
@@ -239,6 +240,7 @@ int RunMine(const MineOptions& opts) {
                   {"static_dropped", r.stats.static_dropped},
                   {"index_candidates", r.stats.index.candidates},
                   {"probes", r.stats.probes}};
+    MakeJsonValidUtf8(&j);  // the report and the export read the same document
     if (!opts.json.empty() && !WriteTo(opts.json, j.dump(2) + "\n", &err)) return ReportError(err);
     std::vector<std::string> paths;
     for (const auto& in : *inputs) paths.push_back(in.path);

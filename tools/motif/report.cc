@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <string_view>
 
+#include "common.h"
 #include "mined_doc.h"
 #include "report_assets.h"
 
@@ -222,7 +223,7 @@ Result<std::string> BuildReportHtml(const Json& doc, std::span<const Clip> clips
                {"skeletons", page_skeletons},
                {"groups", page_groups}};
   // "</" would end the <script> element early; "<\/" is the same JSON string.
-  std::string json = data.dump();
+  std::string json = DumpJson(std::move(data));
   for (std::size_t at = json.find("</"); at != std::string::npos; at = json.find("</", at + 3)) {
     json.insert(at + 1, "\\");
   }
