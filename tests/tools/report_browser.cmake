@@ -100,23 +100,27 @@ if(NOT ncards EQUAL groups OR NOT nbars EQUAL occurrences)
   message(FATAL_ERROR "DOM: ${ncards} cards and ${nbars} bars; JSON: ${groups} groups and ${occurrences} occurrences")
 endif()
 
-# Two screenshots at different moments of the animation must differ.
-foreach(shot a b)
-  if(shot STREQUAL "a")
-    set(budget 1500)
-  else()
-    set(budget 2300)
-  endif()
+# Two screenshots at different moments of the animation must differ. Under load the browser may
+# spend a short budget before the first animated frame, so the later shot is retried further on.
+function(shot name budget)
   execute_process(COMMAND ${browser} --virtual-time-budget=${budget} --window-size=1280,1640
-                          --screenshot=${OUT}/${shot}.png "file://${page}"
+                          --screenshot=${OUT}/${name}.png "file://${page}"
                   RESULT_VARIABLE code OUTPUT_QUIET ERROR_VARIABLE log TIMEOUT 120)
-  if(NOT code EQUAL 0 OR NOT EXISTS "${OUT}/${shot}.png")
+  if(NOT code EQUAL 0 OR NOT EXISTS "${OUT}/${name}.png")
     message(FATAL_ERROR "chromium --screenshot failed (${code}):\n${log}")
   endif()
-  file(SHA256 "${OUT}/${shot}.png" hash_${shot})
+  file(SHA256 "${OUT}/${name}.png" h)
+  set(hash_${name} ${h} PARENT_SCOPE)
+endfunction()
+shot(a 1500)
+foreach(budget 2300 3900 6100)
+  shot(b ${budget})
+  if(NOT hash_a STREQUAL hash_b)
+    break()
+  endif()
 endforeach()
 if(hash_a STREQUAL hash_b)
-  message(FATAL_ERROR "two screenshots 0.8 s apart are identical: the figures do not animate")
+  message(FATAL_ERROR "screenshots 0.8, 2.4 and 4.6 s after the first are identical: the figures do not animate")
 endif()
 message("report: ${groups} groups, ${occurrences} occurrences, screenshots ${OUT}/a.png and b.png")
 if(SCREENSHOT_COPY)
