@@ -150,23 +150,9 @@ struct Detector::State {
     index = std::move(*made);
   }
 
-  float D(FrameId a, FrameId b) const {
-    return PoseDistance(store.Get(a), store.Get(b), encoder.weights_squared());
-  }
+  // A held pose: the occurrence tracker's rule, on the inclusive span [a, b].
+  bool IsStatic(FrameId a, FrameId b) const { return sets.IsStatic(store, a, b + 1); }
 
-  // A segment holds one pose when every sampled frame stays within static_fraction * eps of its
-  // first frame (slow motion still leaves that ball; a held pose only jitters inside it).
-  bool IsStatic(FrameId a, FrameId b) const {
-    a = std::max(a, store.begin_id());
-    if (b <= a) return true;
-    const float limit = static_cast<float>(config.static_fraction) * epsilon;
-    const FrameId n = b - a;
-    const FrameId step = std::max<FrameId>(1, n / 32);
-    for (FrameId f = a + step; f <= b; f += step) {
-      if (D(a, f) > limit) return false;
-    }
-    return D(a, b) <= limit;
-  }
 
   Announced* FindAnnounced(TreeId id) {
     for (auto& a : announced) {

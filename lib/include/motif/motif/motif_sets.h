@@ -76,6 +76,8 @@ class MotifSets {
   // prefix of the second); infinity when a frame is not stored.
   float PairDistance(const FeatureStore& store, FrameId a0, FrameId a1, FrameId b0, FrameId b1, bool open_end);
   float bound() const { return config_.bound; }
+  // Whether [a, b) holds one pose: every sampled frame within static_fraction * eps of the first.
+  bool IsStatic(const FeatureStore& store, FrameId a, FrameId b) const;
   // The group of the occurrence covering at least half of [start, end) the most, or -1.
   int GroupOf(FrameId start, FrameId end) const;
   // Turns one path match into occurrences; `group_hint` names a new group (a reserved id, or -1).
@@ -129,7 +131,6 @@ class MotifSets {
   FrameId SegmentBegin(FrameId f) const;
   FrameId SegmentEnd(FrameId f) const;
   float Distance(const float* a, const float* b) const;
-  bool IsStatic(const FeatureStore& store, FrameId a, FrameId b) const;
   FrameId Refine(const FeatureStore& store, const float* target, FrameId predicted, FrameId lo,
                  FrameId hi, FrameId radius) const;
   float AlignToExemplar(const FeatureStore& store, const MotifGroup& g, const Candidate& c);
